@@ -1,0 +1,298 @@
+//! Structured multi-block decomposition of an [`Outline`] into body-fitted quadrilaterals.
+//!
+//! The outline's vertex z values are *stations*; between two stations lies a *column* whose top
+//! wall is one straight segment (sleeve, bore or cone), so a line at a fixed fraction of the local
+//! wall radius is straight too. Each column is split into *rows* at such fractions; a row of one
+//! column continues as a row of its neighbour across a station (they then share their nodes), and
+//! where the wall steps (a port face, a stepped entry) the taller side gets a row boundary at the
+//! step's lower corner, which is carried through every column it reaches by proportional scaling.
+//! Every (column, row) is a structured block; rows linked across stations form a *chain* with one
+//! radial cell count and one node distribution, which keeps the mesh conforming. Cells follow
+//! cones and tapers (no stair steps) and are graded towards walls and lips with [`crate::grading`].
+
+use crate::error::GeometryError;
+use crate::grading::{stretch, Clustering};
+use crate::shape::Outline;
+use serde::Deserialize;
+
+/// Resolution and grading of the mesh; every field has a default.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeshControls {
+    /// Cells across the narrowest wall radius (the port bore radius), >= 2.
+    pub radial_cells: usize,
+    /// Axial to radial cell size ratio of the core cells, > 0.
+    pub aspect_ratio: f64,
+    /// Largest to smallest cell spacing within a graded block, >= 1.
+    pub wall_grading: f64,
+    /// Fewest cells across any block in either direction, >= 1.
+    pub min_block_cells: usize,
+}
+
+impl Default for MeshControls {
+    fn default() -> Self {
+        MeshControls {
+            radial_cells: 16,
+            aspect_ratio: 2.0,
+            wall_grading: 4.0,
+            min_block_cells: 6,
+        }
+    }
+}
+
+impl MeshControls {
+    /// Checks every field against its allowed range, naming the `mesh.` key at fault.
+    pub fn validate(&self) -> Result<(), GeometryError> {
+        if self.radial_cells < 2 {
+            return Err(GeometryError::range(
+                "mesh.radial_cells",
+                self.radial_cells,
+                "must be >= 2",
+            ));
+        }
+        if !(self.aspect_ratio.is_finite() && self.aspect_ratio > 0.0) {
+            return Err(GeometryError::range(
+                "mesh.aspect_ratio",
+                self.aspect_ratio,
+                "must be > 0",
+            ));
+        }
+        if !(self.wall_grading.is_finite() && (1.0..=100.0).contains(&self.wall_grading)) {
+            return Err(GeometryError::range(
+                "mesh.wall_grading",
+                self.wall_grading,
+                "must lie in [1, 100]",
+            ));
+        }
+        if self.min_block_cells < 1 {
+            return Err(GeometryError::range(
+                "mesh.min_block_cells",
+                self.min_block_cells,
+                "must be >= 1",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Points and quadrilateral cells (counter-clockwise in the (z, r) plane) of a block mesh.
+#[derive(Debug, Clone)]
+pub struct BlockMesh {
+    /// Node coordinates (z, r), m.
+    pub points: Vec<[f64; 2]>,
+    /// Cells as four point indices, counter-clockwise with z as abscissa and r as ordinate.
+    pub cells: Vec<[usize; 4]>,
+    /// Number of structured blocks.
+    pub blocks: usize,
+}
+
+const FRACTION_TOL: f64 = 1e-9;
+
+struct Column {
+    z: [f64; 2],
+    top: [f64; 2],
+    /// Row boundaries as fractions of the local top radius, from 0 to 1.
+    fractions: Vec<f64>,
+}
+
+impl Column {
+    fn top_at(&self, t: f64) -> f64 {
+        self.top[0] + (self.top[1] - self.top[0]) * t
+    }
+}
+
+/// Inserts `f` into a sorted fraction list unless already present; true when it was new.
+fn insert_fraction(list: &mut Vec<f64>, f: f64) -> bool {
+    if list.iter().any(|&g| (g - f).abs() < FRACTION_TOL) {
+        return false;
+    }
+    list.push(f);
+    list.sort_by(f64::total_cmp);
+    true
+}
+
+fn columns_of(outline: &Outline) -> Vec<Column> {
+    let mut stations: Vec<(f64, f64, f64)> = Vec::new(); // (z, top arriving, top leaving)
+    for p in &outline.top {
+        match stations.last_mut() {
+            Some(s) if s.0 == p[0] => s.2 = p[1],
+            _ => stations.push((p[0], p[1], p[1])),
+        }
+    }
+    stations
+        .windows(2)
+        .map(|s| Column {
+            z: [s[0].0, s[1].0],
+            top: [s[0].2, s[1].1],
+            fractions: vec![0.0, 1.0],
+        })
+        .collect()
+}
+
+/// Adds the row boundaries that steps require and propagates them until the rows conform.
+fn conform_rows(cols: &mut [Column]) {
+    for s in 1..cols.len() {
+        let (a, b) = (cols[s - 1].top[1], cols[s].top[0]);
+        if a > b {
+            insert_fraction(&mut cols[s - 1].fractions, b / a);
+        } else if b > a {
+            insert_fraction(&mut cols[s].fractions, a / b);
+        }
+    }
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for s in 1..cols.len() {
+            let (a, b) = (cols[s - 1].top[1], cols[s].top[0]);
+            let m = a.min(b) * (1.0 - FRACTION_TOL);
+            let left: Vec<f64> = cols[s - 1].fractions.clone();
+            for f in left.into_iter().filter(|f| f * a < m) {
+                changed |= insert_fraction(&mut cols[s].fractions, f * a / b);
+            }
+            let right: Vec<f64> = cols[s].fractions.clone();
+            for f in right.into_iter().filter(|f| f * b < m) {
+                changed |= insert_fraction(&mut cols[s - 1].fractions, f * b / a);
+            }
+        }
+    }
+}
+
+fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+/// Meshes `outline` with `controls` into a conforming structured multi-block quadrilateral mesh.
+pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMesh, GeometryError> {
+    controls.validate()?;
+    let mut cols = columns_of(outline);
+    conform_rows(&mut cols);
+
+    // Block ids: one per (column, row).
+    let mut block_of: Vec<Vec<usize>> = Vec::new();
+    let mut n_blocks = 0;
+    for c in &cols {
+        block_of.push((0..c.fractions.len() - 1).map(|k| n_blocks + k).collect());
+        n_blocks += c.fractions.len() - 1;
+    }
+    // Link rows across stations: (column c, row k) -> row of column c-1 with the same interval.
+    let mut link: Vec<Vec<Option<usize>>> = vec![Vec::new(); cols.len()];
+    let mut parent: Vec<usize> = (0..n_blocks).collect();
+    for c in 0..cols.len() {
+        let rows = cols[c].fractions.len() - 1;
+        link[c] = vec![None; rows];
+        if c == 0 {
+            continue;
+        }
+        let (a, b) = (cols[c - 1].top[1], cols[c].top[0]);
+        for k in 0..rows {
+            let lo = cols[c].fractions[k] * b;
+            let hi = cols[c].fractions[k + 1] * b;
+            let left = &cols[c - 1].fractions;
+            let tol = FRACTION_TOL * a.max(b);
+            let found = (0..left.len() - 1)
+                .find(|&j| (left[j] * a - lo).abs() < tol && (left[j + 1] * a - hi).abs() < tol);
+            if let Some(j) = found {
+                link[c][k] = Some(j);
+                let (x, y) = (
+                    find(&mut parent, block_of[c][k]),
+                    find(&mut parent, block_of[c - 1][j]),
+                );
+                parent[x] = y;
+            }
+        }
+    }
+    // Chain properties: thinnest member sets the radial count; an axis row clusters at its top only.
+    let h_r = outline.r_min() / controls.radial_cells as f64;
+    let mut chain_thickness = vec![f64::INFINITY; n_blocks];
+    let mut chain_axis = vec![false; n_blocks];
+    for (c, col) in cols.iter().enumerate() {
+        for k in 0..col.fractions.len() - 1 {
+            let root = find(&mut parent, block_of[c][k]);
+            let df = col.fractions[k + 1] - col.fractions[k];
+            let t = df * col.top[0].min(col.top[1]);
+            chain_thickness[root] = chain_thickness[root].min(t);
+            chain_axis[root] |= k == 0;
+        }
+    }
+    let count = |length: f64, size: f64| -> usize {
+        let n = (length / size - 1e-9).ceil().max(1.0) as usize;
+        n.max(controls.min_block_cells)
+    };
+    let h_z = controls.aspect_ratio * h_r;
+
+    let mut points: Vec<[f64; 2]> = Vec::new();
+    let mut cells: Vec<[usize; 4]> = Vec::new();
+    // Node indices of each block: nodes[c][k][i][j].
+    let mut nodes: Vec<Vec<Vec<Vec<usize>>>> = Vec::with_capacity(cols.len());
+    for (c, col) in cols.iter().enumerate() {
+        let n_z = count(col.z[1] - col.z[0], h_z);
+        let rows = col.fractions.len() - 1;
+        let mut col_nodes: Vec<Vec<Vec<usize>>> = Vec::with_capacity(rows);
+        for k in 0..rows {
+            let root = find(&mut parent, block_of[c][k]);
+            let n_r = count(chain_thickness[root], h_r);
+            let clustering = if chain_axis[root] {
+                Clustering::TowardsEnd
+            } else {
+                Clustering::BothEnds
+            };
+            let mut grid = vec![vec![usize::MAX; n_r + 1]; n_z + 1];
+            for (i, grid_i) in grid.iter_mut().enumerate() {
+                let t = stretch(
+                    i as f64 / n_z as f64,
+                    Clustering::BothEnds,
+                    controls.wall_grading,
+                );
+                let z = if i == n_z {
+                    col.z[1]
+                } else {
+                    col.z[0] + (col.z[1] - col.z[0]) * t
+                };
+                let top = if i == n_z { col.top[1] } else { col.top_at(t) };
+                let (lo, hi) = (col.fractions[k] * top, col.fractions[k + 1] * top);
+                for (j, node) in grid_i.iter_mut().enumerate() {
+                    *node = if j == 0 && k > 0 {
+                        let below: &Vec<Vec<usize>> = &col_nodes[k - 1];
+                        *below[i].last().expect("row below has nodes")
+                    } else if let (0, Some(kl)) = (i, link[c][k]) {
+                        let left = &nodes[c - 1][kl];
+                        left[left.len() - 1][j]
+                    } else {
+                        let s = stretch(j as f64 / n_r as f64, clustering, controls.wall_grading);
+                        let r = if j == n_r { hi } else { lo + (hi - lo) * s };
+                        points.push([z, r]);
+                        points.len() - 1
+                    };
+                }
+            }
+            for i in 0..n_z {
+                for j in 0..n_r {
+                    cells.push([
+                        grid[i][j],
+                        grid[i + 1][j],
+                        grid[i + 1][j + 1],
+                        grid[i][j + 1],
+                    ]);
+                }
+            }
+            col_nodes.push(grid);
+        }
+        nodes.push(col_nodes);
+    }
+    if cells.is_empty() {
+        return Err(GeometryError::range(
+            "mesh",
+            "0 cells",
+            "the mesh must have cells",
+        ));
+    }
+    Ok(BlockMesh {
+        points,
+        cells,
+        blocks: n_blocks,
+    })
+}

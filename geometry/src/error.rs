@@ -1,0 +1,38 @@
+//! Errors of outline construction and meshing; each names the offending key and value.
+
+use thiserror::Error;
+
+/// A geometry or mesh request that cannot be honoured.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum GeometryError {
+    /// A parameter lies outside its allowed range.
+    #[error("{key} = {value}: {allowed}")]
+    OutOfRange {
+        /// Case-file key, e.g. `geometry.port_diameter`.
+        key: String,
+        /// The offending value as written.
+        value: String,
+        /// What is allowed, in words.
+        allowed: String,
+    },
+    /// The port wall polyline crosses itself or runs backwards in z.
+    #[error("{key}: {reason}")]
+    BadProfile {
+        /// Case-file key of the polyline.
+        key: String,
+        /// Which segments are at fault.
+        reason: String,
+    },
+}
+
+impl GeometryError {
+    /// Shorthand for [`GeometryError::OutOfRange`].
+    pub fn range(key: &str, value: impl ToString, allowed: &str) -> Self {
+        GeometryError::OutOfRange {
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+}

@@ -1,0 +1,194 @@
+//! Mesh invariants on every outline kind: closed cells, positive volumes, exact outline cover,
+//! conforming blocks (every interior edge shared by exactly two cells) and exact r-weighted metrics.
+
+use geometry::quality::check;
+use geometry::{Mesh, MeshControls, Outline, PatchKind, PortEnd, R, Z};
+use proptest::prelude::*;
+
+fn cone(angle: f64, mouth: f64) -> PortEnd {
+    PortEnd::Cone {
+        half_angle_deg: angle,
+        mouth_diameter_m: mouth,
+    }
+}
+
+fn outlines() -> Vec<(&'static str, Outline)> {
+    vec![
+        ("pipe", Outline::pipe(0.01, 0.1).unwrap()),
+        (
+            "sudden",
+            Outline::port(
+                0.16,
+                0.022,
+                0.205,
+                0.0027,
+                0.0027,
+                PortEnd::Sudden,
+                PortEnd::Sudden,
+            )
+            .unwrap(),
+        ),
+        (
+            "conical",
+            Outline::port(
+                0.16,
+                0.022,
+                0.205,
+                0.0027,
+                0.0027,
+                cone(30.0, 0.066),
+                cone(30.0, 0.066),
+            )
+            .unwrap(),
+        ),
+        (
+            "cone to sleeve bore",
+            Outline::port(
+                0.06,
+                0.02,
+                0.2,
+                0.005,
+                0.005,
+                cone(45.0, 0.06),
+                PortEnd::Sudden,
+            )
+            .unwrap(),
+        ),
+        (
+            "stepped profile",
+            Outline::profile(
+                0.1,
+                0.004,
+                0.004,
+                &[
+                    [0.0, 0.02],
+                    [0.01, 0.02],
+                    [0.01, 0.012],
+                    [0.05, 0.01],
+                    [0.08, 0.01],
+                    [0.1, 0.025],
+                ],
+            )
+            .unwrap(),
+        ),
+    ]
+}
+
+#[test]
+fn every_outline_meshes_with_all_invariants() {
+    for (name, outline) in outlines() {
+        let mesh = Mesh::build(&outline, &MeshControls::default()).unwrap();
+        let q = check(&mesh, &outline).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(q.max_non_orthogonality_deg < 60.0, "{name}: {q:?}");
+    }
+}
+
+#[test]
+fn interior_edges_are_shared_by_two_cells() {
+    for (name, outline) in outlines() {
+        let mesh = Mesh::build(&outline, &MeshControls::default()).unwrap();
+        // Euler's formula for a planar quad mesh that is a topological disc: V - E + F = 1.
+        let v = mesh.points.len() as i64;
+        let e = mesh.n_faces() as i64;
+        let f = mesh.n_cells() as i64;
+        assert_eq!(v - e + f, 1, "{name}: mesh is not a conforming disc");
+        // Each quad has four faces; internal faces count twice.
+        assert_eq!(
+            4 * f,
+            2 * mesh.n_internal() as i64 + (mesh.n_faces() - mesh.n_internal()) as i64
+        );
+    }
+}
+
+#[test]
+fn volumes_add_up_to_the_revolved_domain() {
+    // Sudden port: two reservoir gaps of radius R plus the bore of radius r: volume/rad = int r dr dz.
+    let (big_r, r, l, g) = (0.08, 0.011, 0.205, 0.0027);
+    let outline = Outline::port(
+        2.0 * big_r,
+        2.0 * r,
+        l,
+        g,
+        g,
+        PortEnd::Sudden,
+        PortEnd::Sudden,
+    )
+    .unwrap();
+    let mesh = Mesh::build(&outline, &MeshControls::default()).unwrap();
+    let exact = 2.0 * g * big_r * big_r / 2.0 + l * r * r / 2.0;
+    let total: f64 = mesh.cell_volume.iter().sum();
+    assert!((total - exact).abs() < 1e-12 * exact, "{total} vs {exact}");
+    // Sleeve area per radian = 2 g R; port wall = bore l r + two annular faces (R^2 - r^2)/2.
+    let area = |k| {
+        mesh.patch(k)
+            .unwrap()
+            .faces()
+            .map(|f| mesh.face_area[f])
+            .sum::<f64>()
+    };
+    assert!((area(PatchKind::Sleeve) - 2.0 * g * big_r).abs() < 1e-14);
+    let wall = l * r + (big_r * big_r - r * r);
+    assert!((area(PatchKind::PortWall) - wall).abs() < 1e-12 * wall);
+    assert_eq!(area(PatchKind::Axis), 0.0);
+}
+
+#[test]
+fn cone_walls_are_followed_not_stair_stepped() {
+    let outline = Outline::port(
+        0.16,
+        0.022,
+        0.205,
+        0.0027,
+        0.0027,
+        cone(30.0, 0.066),
+        cone(30.0, 0.066),
+    )
+    .unwrap();
+    let mesh = Mesh::build(&outline, &MeshControls::default()).unwrap();
+    let wall = mesh.patch(PatchKind::PortWall).unwrap();
+    let slope = 30f64.to_radians().tan();
+    let mut on_cone = 0;
+    for f in wall.faces() {
+        let n = mesh.face_normal[f];
+        // A face on the inlet cone has its outward normal at 30 degrees from the radial direction.
+        if (n[Z] / n[R] - slope).abs() < 1e-9 {
+            on_cone += 1;
+        }
+    }
+    assert!(
+        on_cone >= MeshControls::default().min_block_cells,
+        "cone faces: {on_cone}"
+    );
+}
+
+#[test]
+fn zero_cells_is_rejected_with_key() {
+    let outline = Outline::pipe(0.01, 0.1).unwrap();
+    let c = MeshControls {
+        radial_cells: 0,
+        ..Default::default()
+    };
+    let e = Mesh::build(&outline, &c).unwrap_err();
+    assert!(e.to_string().starts_with("mesh.radial_cells = 0"), "{e}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn random_ports_keep_invariants(
+        d in 0.005f64..0.05, ratio in 1.5f64..8.0, l_over_d in 2.0f64..20.0,
+        gap in 0.001f64..0.02, angle in 10.0f64..80.0, mouth_frac in 0.1f64..1.0,
+        conical in proptest::bool::ANY, cells in 2usize..12, grading in 1.0f64..6.0,
+    ) {
+        let big_d = d * ratio;
+        let l = d * l_over_d;
+        let mouth = d + (big_d - d) * mouth_frac;
+        let end = if conical { cone(angle, mouth) } else { PortEnd::Sudden };
+        let Ok(outline) = Outline::port(big_d, d, l, gap, gap, end, PortEnd::Sudden) else {
+            return Ok(()); // cone longer than the body: rejected upstream, tested elsewhere
+        };
+        let c = MeshControls { radial_cells: cells, wall_grading: grading, min_block_cells: 2, ..Default::default() };
+        let mesh = Mesh::build(&outline, &c).unwrap();
+        prop_assert!(check(&mesh, &outline).is_ok(), "{:?}", check(&mesh, &outline));
+    }
+}
