@@ -210,8 +210,8 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
     let mut chain_thickness = vec![f64::INFINITY; n_blocks];
     let mut chain_axis = vec![false; n_blocks];
     for (c, col) in cols.iter().enumerate() {
-        for k in 0..col.fractions.len() - 1 {
-            let root = find(&mut parent, block_of[c][k]);
+        for (k, &block) in block_of[c].iter().enumerate() {
+            let root = find(&mut parent, block);
             let df = col.fractions[k + 1] - col.fractions[k];
             let t = df * col.top[0].min(col.top[1]);
             chain_thickness[root] = chain_thickness[root].min(t);

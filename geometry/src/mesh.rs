@@ -137,7 +137,7 @@ impl Mesh {
             blocks,
         } = b;
         // Edge -> (owner cell, local edge order) and optional neighbour.
-        let mut edges: HashMap<(usize, usize), (usize, [usize; 2], Option<usize>)> = HashMap::new();
+        let mut edges: HashMap<(usize, usize), EdgeUse> = HashMap::new();
         for (c, cell) in cells.iter().enumerate() {
             for e in 0..4 {
                 let (a, b) = (cell[e], cell[(e + 1) % 4]);
@@ -225,6 +225,9 @@ impl Mesh {
             .push([normal[Z] * area, normal[R] * area]);
     }
 }
+
+/// First cell using an edge, the edge's points in that cell's order, and the second cell if any.
+type EdgeUse = (usize, [usize; 2], Option<usize>);
 
 /// Patch of a boundary edge: inlet/outlet planes, the axis, or the top wall segment it lies on.
 fn classify(points: &[[f64; 2]], pts: [usize; 2], outline: &Outline) -> PatchKind {

@@ -105,7 +105,7 @@ pub fn check(mesh: &Mesh, outline: &Outline) -> Result<Quality, String> {
             q.max_closure_error
         ));
     }
-    if !(q.min_volume > 0.0) {
+    if q.min_volume.is_nan() || q.min_volume <= 0.0 {
         return Err(format!(
             "a cell has non-positive volume {:e} m^3/rad",
             q.min_volume

@@ -52,6 +52,24 @@ impl Outline {
         self.top.last().map_or(0.0, |p| p[0])
     }
 
+    /// The same domain seen from the other end (z -> z_max - z): flow in the reverse direction.
+    pub fn mirrored(&self) -> Outline {
+        let z_max = self.z_max();
+        let top: Vec<[f64; 2]> = self
+            .top
+            .iter()
+            .rev()
+            .map(|p| [z_max - p[0], p[1]])
+            .collect();
+        let top_patch = self.top_patch.iter().rev().copied().collect();
+        let port_z = self.port_z.map(|[a, b]| [z_max - b, z_max - a]);
+        Outline {
+            top,
+            top_patch,
+            port_z,
+        }
+    }
+
     /// Smallest wall radius, m (the port bore for a port).
     pub fn r_min(&self) -> f64 {
         self.top.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min)
@@ -380,6 +398,31 @@ mod tests {
         ];
         let e = Outline::profile(0.16, 0.003, 0.003, &wall).unwrap_err();
         assert!(e.to_string().contains("self-intersecting"), "{e}");
+    }
+
+    #[test]
+    fn mirroring_twice_is_identity_and_swaps_the_ends() {
+        let o = Outline::port(
+            0.16,
+            0.022,
+            0.205,
+            0.002,
+            0.004,
+            seed_cone(),
+            PortEnd::Sudden,
+        )
+        .unwrap();
+        let m = o.mirrored();
+        assert_eq!(m.top[0], [0.0, 0.08]);
+        assert!(
+            (m.top[1][0] - 0.004).abs() < 1e-15,
+            "downstream gap now upstream"
+        );
+        let back = m.mirrored();
+        for (a, b) in back.top.iter().zip(&o.top) {
+            assert!((a[0] - b[0]).abs() < 1e-15 && a[1] == b[1]);
+        }
+        assert_eq!(back.top_patch, o.top_patch);
     }
 
     #[test]

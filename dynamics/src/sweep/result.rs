@@ -1,0 +1,181 @@
+//! The result of [`super::frf_sweep`]: columnar curves and the summary found on them.
+
+use serde::Serialize;
+
+use crate::error::DynamicsError;
+use crate::interp::TableRange;
+use crate::model::C64;
+
+/// Magnitude and phase along the sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct ResponseCurve {
+    /// `|H(f)|`.
+    pub magnitude: Vec<f64>,
+    /// `arg H(f)`, rad.
+    pub phase_rad: Vec<f64>,
+}
+
+impl ResponseCurve {
+    pub(crate) fn push(&mut self, z: C64) {
+        self.magnitude.push(z.norm());
+        self.phase_rad.push(z.arg());
+    }
+}
+
+/// Which loss sets the notch floor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum NotchFloor {
+    /// The spring's hysteretic loss `eta k`.
+    Spring,
+    /// The port's viscous `w c`.
+    Damper,
+}
+
+/// The isolation notch found on the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Notch {
+    /// Grid index.
+    pub index: usize,
+    /// Its frequency.
+    pub frequency_hz: f64,
+    /// `|F_o / F_0|` there: the notch depth (floor).
+    pub force_transmissibility: f64,
+    /// `|alpha_11|` there.
+    pub receptance_11_m_n: f64,
+    /// Imaginary part of the absorber spring `eta k` (N/m).
+    pub spring_loss_n_m: f64,
+    /// The absorber damper's `w c` (N/m).
+    pub damper_loss_n_m: f64,
+    /// The larger of the two.
+    pub floor: NotchFloor,
+}
+
+/// A local maximum of `|alpha_i1|`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Peak {
+    /// DOF `i` (0-based).
+    pub dof: usize,
+    /// Its frequency.
+    pub frequency_hz: f64,
+    /// `|alpha_i1|` (m/N).
+    pub magnitude_m_n: f64,
+}
+
+/// A frequency at which no (converged) response was obtained.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointFailure {
+    /// The frequency.
+    pub frequency_hz: f64,
+    /// What went wrong, in words.
+    pub message: String,
+    /// The typed error.
+    #[serde(skip)]
+    pub error: DynamicsError,
+}
+
+/// Conditions the caller should report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub enum SweepWarning {
+    /// Some frequencies lay outside the spring table (its end values were used).
+    SpringOutOfRange {
+        /// Number of such frequencies.
+        points: usize,
+        /// Lowest such frequency.
+        first_hz: f64,
+        /// Highest such frequency.
+        last_hz: f64,
+    },
+    /// Some damper velocity amplitudes lay outside the damping table.
+    DamperVelocityOutOfRange {
+        /// Number of such frequencies.
+        points: usize,
+        /// Lowest such frequency.
+        first_hz: f64,
+        /// Highest such frequency.
+        last_hz: f64,
+        /// Largest amplitude found.
+        max_velocity_m_s: f64,
+        /// The table's covered speed range.
+        table_range_m_s: (f64, f64),
+    },
+    /// The isolation frequency has no real root.
+    NoIsolationFrequency {
+        /// Why.
+        message: String,
+    },
+    /// A frequency-dependent fixed point (mode or isolation with a measured spring) did not settle.
+    FixedPointNotConverged {
+        /// Which quantity.
+        what: String,
+    },
+}
+
+/// Everything a sweep computes, columnar over `frequency_hz`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrfSweep {
+    /// The frequencies.
+    pub frequency_hz: Vec<f64>,
+    /// `alpha_i1 = X_i / F_0` for each DOF `i` (m/N).
+    pub receptance: Vec<ResponseCurve>,
+    /// `F_o / F_0`.
+    pub force_transmissibility: ResponseCurve,
+    /// The absorber damper used at each frequency.
+    pub absorber_damping_n_s_m: Vec<f64>,
+    /// The absorber's storage stiffness at each frequency.
+    pub absorber_stiffness_n_m: Vec<f64>,
+    /// The absorber's loss factor at each frequency.
+    pub absorber_loss_factor: Vec<f64>,
+    /// Velocity amplitude across the absorber damper for `F_0`.
+    pub damper_velocity_amplitude_m_s: Vec<f64>,
+    /// Damper amplitude against the damping table (Inside without a port damper).
+    pub damper_range: Vec<TableRange>,
+    /// Frequency against the spring table (Inside without a measured spring).
+    pub spring_range: Vec<TableRange>,
+    /// Damper iterations per frequency (0 without a port damper).
+    pub damper_iterations: Vec<usize>,
+    /// Undamped natural frequencies, ascending.
+    pub natural_frequencies_hz: Vec<f64>,
+    /// Undamped isolation frequency `f_a`, if real.
+    pub isolation_frequency_hz: Option<f64>,
+    /// The isolation notch on the grid.
+    pub notch: Option<Notch>,
+    /// Resonance peaks of every `|alpha_i1|`.
+    pub peaks: Vec<Peak>,
+    /// Frequencies without a (converged) response; their values are the last iterate or NaN.
+    pub failures: Vec<PointFailure>,
+    /// Conditions to report.
+    pub warnings: Vec<SweepWarning>,
+}
+
+impl std::fmt::Display for SweepWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SweepWarning::SpringOutOfRange {
+                points,
+                first_hz,
+                last_hz,
+            } => write!(
+                f,
+                "{points} frequencies between {first_hz} and {last_hz} Hz lie outside the spring \
+                 table: its end values were used"
+            ),
+            SweepWarning::DamperVelocityOutOfRange {
+                points,
+                first_hz,
+                last_hz,
+                max_velocity_m_s,
+                table_range_m_s: (lo, hi),
+            } => write!(
+                f,
+                "at {points} frequencies between {first_hz} and {last_hz} Hz the damper velocity \
+                 amplitude (up to {max_velocity_m_s} m/s) lies outside the damping table's \
+                 {lo}..{hi} m/s"
+            ),
+            SweepWarning::NoIsolationFrequency { message } => write!(f, "{message}"),
+            SweepWarning::FixedPointNotConverged { what } => {
+                write!(f, "the frequency-dependent {what} did not settle")
+            }
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Finite-volume geometry derived once from the mesh.
+//!
+//! For an internal face f between owner P and neighbour N (Moukalled et al. ch. 8-9):
+//! `d = C_N - C_P`; the linear interpolation weight of the owner
+//! `w = |S.(C_N - C_f)| / (|S.(C_f - C_P)| + |S.(C_N - C_f)|)`; and the over-relaxed split
+//! `S = E + T` with `E = (S.S / S.d) d`, so that the orthogonal diffusion coefficient is
+//! `|E| / |d| = S.S / S.d` and `T` carries the non-orthogonal correction. For a boundary face
+//! `d = C_f - C_P` and the coefficient is `|S| / (d.n)` (the normal distance).
+
+use geometry::{Mesh, R, Z};
+
+/// A mesh with its finite-volume face geometry.
+#[derive(Debug, Clone)]
+pub struct FvMesh {
+    /// The underlying mesh.
+    pub mesh: Mesh,
+    /// Owner interpolation weight per internal face.
+    pub weight: Vec<f64>,
+    /// Owner-to-neighbour (internal) or owner-to-face-centre (boundary) vector, m.
+    pub delta: Vec<[f64; 2]>,
+    /// Orthogonal diffusion geometry factor per face, m/rad: `S.S / S.d`, or `|S| / (d.n)` on boundaries.
+    pub diffusion_factor: Vec<f64>,
+    /// Non-orthogonal part `T = S - E` of each internal face area vector, m^2/rad.
+    pub non_orthogonal: Vec<[f64; 2]>,
+    /// Normal distance from the owner centre to each boundary face, m (index `f - n_internal`).
+    pub wall_distance: Vec<f64>,
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[Z] * b[Z] + a[R] * b[R]
+}
+
+impl FvMesh {
+    /// Derives the face geometry of `mesh`.
+    pub fn new(mesh: Mesh) -> FvMesh {
+        let nf = mesh.n_faces();
+        let ni = mesh.n_internal();
+        let mut weight = Vec::with_capacity(ni);
+        let mut delta = Vec::with_capacity(nf);
+        let mut diffusion_factor = Vec::with_capacity(nf);
+        let mut non_orthogonal = Vec::with_capacity(ni);
+        let mut wall_distance = Vec::with_capacity(nf - ni);
+        for f in 0..nf {
+            let s = mesh.face_area_vector[f];
+            let n = mesh.face_normal[f];
+            let cp = mesh.cell_centre[mesh.owner[f]];
+            let cf = mesh.face_centre[f];
+            if f < ni {
+                let cn = mesh.cell_centre[mesh.neighbour[f]];
+                let d = [cn[Z] - cp[Z], cn[R] - cp[R]];
+                let dp = dot(n, [cf[Z] - cp[Z], cf[R] - cp[R]]).abs();
+                let dn = dot(n, [cn[Z] - cf[Z], cn[R] - cf[R]]).abs();
+                weight.push(dn / (dp + dn));
+                let ss = dot(s, s);
+                let sd = dot(s, d);
+                let e_scale = if sd != 0.0 { ss / sd } else { 0.0 };
+                diffusion_factor.push(e_scale);
+                non_orthogonal.push([s[Z] - e_scale * d[Z], s[R] - e_scale * d[R]]);
+                delta.push(d);
+            } else {
+                let d = [cf[Z] - cp[Z], cf[R] - cp[R]];
+                let dn = dot(n, d);
+                diffusion_factor.push(mesh.face_area[f] / dn);
+                wall_distance.push(dn);
+                delta.push(d);
+            }
+        }
+        FvMesh {
+            mesh,
+            weight,
+            delta,
+            diffusion_factor,
+            non_orthogonal,
+            wall_distance,
+        }
+    }
+
+    /// Number of cells.
+    pub fn n_cells(&self) -> usize {
+        self.mesh.n_cells()
+    }
+
+    /// Number of internal faces.
+    pub fn n_internal(&self) -> usize {
+        self.mesh.n_internal()
+    }
+
+    /// Linear interpolation of a cell quantity to internal face `f`.
+    #[inline]
+    pub fn interpolate(&self, f: usize, owner_value: f64, neighbour_value: f64) -> f64 {
+        let w = self.weight[f];
+        w * owner_value + (1.0 - w) * neighbour_value
+    }
+}

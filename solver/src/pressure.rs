@@ -1,0 +1,155 @@
+//! The pressure-correction half of SIMPLE(C) with Rhie-Chow face fluxes.
+//!
+//! Face mass flux from the predicted velocities (Rhie & Chow 1983, with Majumdar's 1988
+//! under-relaxation correction so the converged answer does not depend on `relax_u`):
+//!
+//! ```text
+//! phi*_f = rho [ ubar_f . S_f - D_f ( (S.S/S.d)(p_N - p_P) - gradbar(p)_f . E_f ) ]
+//!          + (1 - alpha_u) (phi_f^old - rho ubar_f^old . S_f),          D = V / a_P
+//! ```
+//!
+//! The correction `p'` solves `-laplacian(rho D^c, p') = -div(phi*)` with `D^c = V / a_P` (SIMPLE)
+//! or `V / (a_P - sum |a_N|)` (SIMPLEC), using the orthogonal part of the face gradient only; the
+//! fluxes are corrected with *the same* operator, `phi = phi* - rho D^c_f (S.S/S.d)(p'_N - p'_P)`,
+//! so after the correction every cell balances to the linear solver's tolerance.
+
+use crate::field::Field;
+use crate::fvmesh::FvMesh;
+use crate::matrix::FvMatrix;
+use crate::terms::diffusion;
+use geometry::{R, Z};
+
+/// Net mass outflow of every cell, kg/s per radian.
+pub fn net_outflow(mesh: &FvMesh, phi: &[f64]) -> Vec<f64> {
+    let g = &mesh.mesh;
+    let mut out = vec![0.0; g.n_cells()];
+    for f in 0..g.n_faces() {
+        out[g.owner[f]] += phi[f];
+        if f < mesh.n_internal() {
+            out[g.neighbour[f]] -= phi[f];
+        }
+    }
+    out
+}
+
+/// `rho ubar_f . S_f`: the interpolated-velocity flux on every face (boundary: face values).
+pub fn interpolated_flux(mesh: &FvMesh, rho: f64, u: &[Field; 2]) -> Vec<f64> {
+    let g = &mesh.mesh;
+    (0..g.n_faces())
+        .map(|f| {
+            let s = g.face_area_vector[f];
+            rho * (u[Z].face_value(mesh, f) * s[Z] + u[R].face_value(mesh, f) * s[R])
+        })
+        .collect()
+}
+
+/// Inputs of the Rhie-Chow flux.
+pub struct RhieChowInputs<'a> {
+    /// Density, kg/m^3.
+    pub rho: f64,
+    /// Predicted velocity (u_z, u_r).
+    pub u: &'a [Field; 2],
+    /// Static pressure.
+    pub p: &'a Field,
+    /// Cell gradient of p.
+    pub grad_p: &'a [[f64; 2]],
+    /// `V / a_P` per cell with the relaxed a_P, m^3 s/kg (per-radian volume over kg/s per radian).
+    pub rau: &'a [f64],
+    /// Momentum relaxation factor.
+    pub relax_u: f64,
+    /// Previous corrected face flux and its interpolated-velocity part (Majumdar correction).
+    pub previous: Option<(&'a [f64], &'a [f64])>,
+    /// Per boundary face: true when the flux floats with a fixed pressure.
+    pub pressure_driven: &'a [bool],
+}
+
+/// The Rhie-Chow face mass flux `phi*` from predicted velocities.
+pub fn rhie_chow_flux(mesh: &FvMesh, x: &RhieChowInputs) -> Vec<f64> {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let mut phi = interpolated_flux(mesh, x.rho, x.u);
+    for f in 0..ni {
+        let (o, n) = (g.owner[f], g.neighbour[f]);
+        let d_f = mesh.interpolate(f, x.rau[o], x.rau[n]);
+        let e = mesh.delta[f];
+        let a = mesh.diffusion_factor[f];
+        let gz = mesh.interpolate(f, x.grad_p[o][Z], x.grad_p[n][Z]);
+        let gr = mesh.interpolate(f, x.grad_p[o][R], x.grad_p[n][R]);
+        let compact = a * (x.p.internal[n] - x.p.internal[o]);
+        let smooth = a * (gz * e[Z] + gr * e[R]);
+        phi[f] -= x.rho * d_f * (compact - smooth);
+        if let Some((phi_old, interp_old)) = x.previous {
+            phi[f] += (1.0 - x.relax_u) * (phi_old[f] - interp_old[f]);
+        }
+    }
+    for f in ni..g.n_faces() {
+        if !x.pressure_driven[f - ni] {
+            continue;
+        }
+        let o = g.owner[f];
+        let s = g.face_area_vector[f];
+        let u = [x.u[Z].internal[o], x.u[R].internal[o]];
+        let compact = mesh.diffusion_factor[f] * (x.p.boundary[f - ni] - x.p.internal[o]);
+        let smooth = x.grad_p[o][Z] * s[Z] + x.grad_p[o][R] * s[R];
+        phi[f] = x.rho * (u[Z] * s[Z] + u[R] * s[R] - x.rau[o] * (compact - smooth));
+    }
+    phi
+}
+
+/// Face coefficient `rho D^c_f` of the pressure-correction Laplacian (boundary: owner value).
+pub fn correction_diffusivity(mesh: &FvMesh, rho: f64, rau_c: &[f64]) -> Vec<f64> {
+    let g = &mesh.mesh;
+    (0..g.n_faces())
+        .map(|f| {
+            let o = g.owner[f];
+            if f < mesh.n_internal() {
+                rho * mesh.interpolate(f, rau_c[o], rau_c[g.neighbour[f]])
+            } else {
+                rho * rau_c[o]
+            }
+        })
+        .collect()
+}
+
+/// Assembles `-laplacian(rho D^c, p') = -div(phi*)`, pinning `p'` = 0 in `reference_cell` if given.
+pub fn assemble_correction(
+    mesh: &FvMesh,
+    gamma: &[f64],
+    p_corr: &Field,
+    phi_star: &[f64],
+    reference_cell: Option<usize>,
+    m: &mut FvMatrix,
+) {
+    m.clear();
+    let no_gradient = vec![[0.0; 2]; mesh.n_cells()];
+    diffusion(mesh, gamma, p_corr, &no_gradient, m);
+    for (b, net) in m.source.iter_mut().zip(net_outflow(mesh, phi_star)) {
+        *b -= net;
+    }
+    if let Some(r) = reference_cell {
+        let g = &mesh.mesh;
+        for f in 0..mesh.n_internal() {
+            if g.owner[f] == r || g.neighbour[f] == r {
+                m.upper[f] = 0.0;
+                m.lower[f] = 0.0;
+            }
+        }
+        m.diag[r] = 1.0;
+        m.source[r] = 0.0;
+    }
+}
+
+/// `phi = phi* - rho D^c_f (S.S/S.d)(p'_N - p'_P)`, the same operator as the correction matrix.
+pub fn correct_flux(mesh: &FvMesh, gamma: &[f64], p_corr: &Field, phi: &mut [f64]) {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    for f in 0..ni {
+        let (o, n) = (g.owner[f], g.neighbour[f]);
+        phi[f] -= gamma[f] * mesh.diffusion_factor[f] * (p_corr.internal[n] - p_corr.internal[o]);
+    }
+    for f in ni..g.n_faces() {
+        let (gic, gbc) = p_corr.conditions[f - ni].gradient_coeffs();
+        let o = g.owner[f];
+        phi[f] -= gamma[f] * mesh.diffusion_factor[f] * (gic * p_corr.internal[o] + gbc);
+    }
+}

@@ -1,0 +1,87 @@
+//! Integrals a user reads off a solution: plane pressures, pressure drops, wall forces, damping.
+//!
+//! All totals are over the full circle (a factor `2 pi` on the per-radian sums). Static pressure
+//! on a plane is area-averaged; total pressure `p + rho |u|^2 / 2` is mass-flow weighted. The
+//! force on a wall patch is what the fluid exerts on it: pressure `p_f S_f` (S out of the fluid)
+//! plus the viscous traction, taken from the wall-normal gradient of the tangential velocity
+//! (the normal viscous stress vanishes at a no-slip wall by continuity).
+
+use crate::fvmesh::FvMesh;
+use crate::simple::Flow;
+use geometry::{PatchKind, R, Z};
+use std::f64::consts::PI;
+
+/// Area-averaged static pressure on the faces of `kind`, Pa.
+pub fn area_averaged_pressure(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> Option<f64> {
+    let g = &mesh.mesh;
+    let patch = g.patch(kind)?;
+    let ni = mesh.n_internal();
+    let (mut pa, mut a) = (0.0, 0.0);
+    for f in patch.faces() {
+        pa += flow.p.boundary[f - ni] * g.face_area[f];
+        a += g.face_area[f];
+    }
+    Some(pa / a)
+}
+
+/// Mass-flow-weighted total pressure `p + rho |u|^2 / 2` on the faces of `kind`, Pa.
+pub fn mass_weighted_total_pressure(
+    mesh: &FvMesh,
+    flow: &Flow,
+    rho: f64,
+    kind: PatchKind,
+) -> Option<f64> {
+    let g = &mesh.mesh;
+    let patch = g.patch(kind)?;
+    let ni = mesh.n_internal();
+    let (mut pm, mut m) = (0.0, 0.0);
+    for f in patch.faces() {
+        let b = f - ni;
+        let (uz, ur) = (flow.u[Z].boundary[b], flow.u[R].boundary[b]);
+        let p0 = flow.p.boundary[b] + 0.5 * rho * (uz * uz + ur * ur);
+        pm += p0 * flow.phi[f].abs();
+        m += flow.phi[f].abs();
+    }
+    Some(pm / m)
+}
+
+/// Axial force of the fluid on the faces of `kind` over the full circle, N: (pressure, viscous).
+///
+/// `mu_face` is the effective viscosity on each face (a wall function's `mu_w` on walls).
+pub fn wall_force_z(mesh: &FvMesh, flow: &Flow, mu_face: &[f64], kind: PatchKind) -> (f64, f64) {
+    let g = &mesh.mesh;
+    let Some(patch) = g.patch(kind) else {
+        return (0.0, 0.0);
+    };
+    let ni = mesh.n_internal();
+    let (mut fp, mut fv) = (0.0, 0.0);
+    for f in patch.faces() {
+        let b = f - ni;
+        let o = g.owner[f];
+        let s = g.face_area_vector[f];
+        let n = g.face_normal[f];
+        fp += flow.p.boundary[b] * s[Z];
+        let du = [
+            flow.u[Z].internal[o] - flow.u[Z].boundary[b],
+            flow.u[R].internal[o] - flow.u[R].boundary[b],
+        ];
+        let dn = du[Z] * n[Z] + du[R] * n[R];
+        let tangential_z = du[Z] - dn * n[Z];
+        fv += mu_face[f] * mesh.diffusion_factor[f] * tangential_z;
+    }
+    (2.0 * PI * fp, 2.0 * PI * fv)
+}
+
+/// Mass flow rate through the faces of `kind` over the full circle, kg/s (positive out).
+pub fn mass_flow(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f64 {
+    mesh.mesh.patch(kind).map_or(0.0, |p| {
+        2.0 * PI * p.faces().map(|f| flow.phi[f]).sum::<f64>()
+    })
+}
+
+/// Largest cell mass imbalance of the final fluxes, relative to the inlet mass flow.
+pub fn max_mass_imbalance(mesh: &FvMesh, flow: &Flow) -> f64 {
+    let net = crate::pressure::net_outflow(mesh, &flow.phi);
+    let inlet = mass_flow(mesh, flow, PatchKind::Inlet).abs() / (2.0 * PI);
+    net.iter().fold(0.0, |m: f64, v| m.max(v.abs())) / inlet.max(1e-300)
+}

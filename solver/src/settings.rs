@@ -1,0 +1,91 @@
+//! Fluid properties, discretisation schemes and SIMPLE controls, with their defaults.
+
+use serde::Deserialize;
+
+/// A Newtonian, incompressible fluid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fluid {
+    /// Density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Dynamic viscosity, Pa s.
+    pub viscosity_pa_s: f64,
+}
+
+impl Fluid {
+    /// Kinematic viscosity, m^2/s.
+    pub fn nu(&self) -> f64 {
+        self.viscosity_pa_s / self.density_kg_m3
+    }
+}
+
+/// Face interpolation of convected quantities, applied by deferred correction on first-order upwind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConvectionScheme {
+    /// First-order upwind (bounded, diffusive).
+    Upwind,
+    /// Second-order linear upwind: `phi_f = phi_U + grad(phi)_U . (x_f - x_U)`.
+    LinearUpwind,
+    /// Second-order central differencing (unbounded at high cell Peclet number).
+    Central,
+}
+
+/// Pressure-velocity coupling variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "UPPERCASE")]
+pub enum PressureCoupling {
+    /// SIMPLE (Patankar): `D = V / a_P`, pressure under-relaxed.
+    Simple,
+    /// SIMPLEC (Van Doormaal & Raithby): `D = V / (a_P - sum |a_N|)`, pressure relaxation 1.
+    Simplec,
+}
+
+/// Controls of the outer SIMPLE loop; serde defaults make every key optional in a case file.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolverSettings {
+    /// Largest number of outer iterations.
+    pub max_iterations: usize,
+    /// Converged when every normalised residual is below this.
+    pub tolerance: f64,
+    /// Momentum under-relaxation factor in (0, 1].
+    pub relax_u: f64,
+    /// Pressure under-relaxation factor in (0, 1] (SIMPLE; SIMPLEC uses 1).
+    pub relax_p: f64,
+    /// Turbulence (k, epsilon) under-relaxation factor in (0, 1].
+    pub relax_turbulence: f64,
+    /// Pressure-velocity coupling.
+    pub coupling: PressureCoupling,
+    /// Convection scheme for velocity.
+    pub convection: ConvectionScheme,
+    /// Convection scheme for k and epsilon.
+    pub turbulence_convection: ConvectionScheme,
+    /// A residual above this (or non-finite) stops the solve as diverged.
+    pub divergence_limit: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            max_iterations: 2000,
+            tolerance: 1e-6,
+            relax_u: 0.7,
+            relax_p: 0.3,
+            relax_turbulence: 0.7,
+            coupling: PressureCoupling::Simplec,
+            convection: ConvectionScheme::LinearUpwind,
+            turbulence_convection: ConvectionScheme::Upwind,
+            divergence_limit: 1e3,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// The pressure relaxation actually applied: 1 for SIMPLEC.
+    pub fn effective_relax_p(&self) -> f64 {
+        match self.coupling {
+            PressureCoupling::Simple => self.relax_p,
+            PressureCoupling::Simplec => 1.0,
+        }
+    }
+}

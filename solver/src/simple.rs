@@ -1,0 +1,369 @@
+//! The SIMPLE(C) outer loop (Patankar & Spalding 1972; Van Doormaal & Raithby 1984).
+//!
+//! One iteration: momentum predictor with the current pressure, Rhie-Chow fluxes, pressure
+//! correction, then flux, velocity and pressure correction. The loop stops when every normalised
+//! residual is below the tolerance, and stops with [`SolverError::Diverged`] (naming the iteration
+//! and the equation) as soon as a residual or a field turns non-finite or exceeds the limit.
+
+use crate::boundary::{BoundarySet, Condition, PatchCondition};
+use crate::error::SolverError;
+use crate::field::Field;
+use crate::fvmesh::FvMesh;
+use crate::gradient::green_gauss;
+use crate::linear::{DirectSolver, Factorisation};
+use crate::matrix::FvMatrix;
+use crate::momentum::{self, MomentumInputs};
+use crate::pressure::{self, RhieChowInputs};
+use crate::settings::{Fluid, PressureCoupling, SolverSettings};
+use geometry::{PatchKind, R, Z};
+
+/// The flow state: velocity, pressure and face mass fluxes.
+#[derive(Debug, Clone)]
+pub struct Flow {
+    /// Velocity components (u_z, u_r), m/s.
+    pub u: [Field; 2],
+    /// Static pressure (kinematic pressure times density), Pa.
+    pub p: Field,
+    /// Face mass flux, kg/s per radian, out of the owner.
+    pub phi: Vec<f64>,
+}
+
+/// Normalised residuals of one outer iteration.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Residuals {
+    /// Outer iteration, from 1.
+    pub iteration: usize,
+    /// Axial momentum.
+    pub u_z: f64,
+    /// Radial momentum.
+    pub u_r: f64,
+    /// Continuity: sum of cell mass imbalances of the predicted fluxes over the inlet mass flux.
+    pub continuity: f64,
+}
+
+impl Residuals {
+    /// The largest residual.
+    pub fn max(&self) -> f64 {
+        self.u_z.max(self.u_r).max(self.continuity)
+    }
+}
+
+/// A finished solve.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// The final flow state.
+    pub flow: Flow,
+    /// Residuals of every iteration.
+    pub history: Vec<Residuals>,
+    /// True when the tolerance was reached.
+    pub converged: bool,
+}
+
+/// A SIMPLE(C) solver bound to one mesh, fluid, boundary set and settings.
+#[derive(Debug)]
+pub struct SimpleSolver {
+    /// Mesh with finite-volume geometry.
+    pub mesh: FvMesh,
+    /// Fluid properties.
+    pub fluid: Fluid,
+    /// Loop controls.
+    pub settings: SolverSettings,
+    /// Boundary conditions per patch.
+    pub boundaries: BoundarySet,
+    /// Cell where p' = 0 when no boundary fixes the pressure level.
+    pub reference_cell: Option<usize>,
+    pressure_driven: Vec<bool>,
+    mu_face: Vec<f64>,
+    mu_cell: Vec<f64>,
+    momentum_solver: DirectSolver,
+    pressure_solver: DirectSolver,
+    matrices: [FvMatrix; 2],
+    correction_matrix: FvMatrix,
+    inlet_flux: f64,
+    previous: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl SimpleSolver {
+    /// Sets up a solver; `patches` must hold one condition per mesh patch, in mesh order.
+    pub fn new(
+        mesh: FvMesh,
+        fluid: Fluid,
+        settings: SolverSettings,
+        patches: Vec<Box<dyn PatchCondition>>,
+    ) -> Result<SimpleSolver, SolverError> {
+        let boundaries = BoundarySet::new(&mesh, patches)?;
+        let pressure_driven: Vec<bool> = boundaries
+            .face_conditions(&mesh, |c, _| c.pressure())
+            .iter()
+            .map(|c| c.is_fixed())
+            .collect();
+        let reference_cell = if pressure_driven.iter().any(|&b| b) {
+            None
+        } else {
+            // The cell nearest the outlet plane on the axis: far from the port, in quiet flow.
+            let g = &mesh.mesh;
+            (0..g.n_cells()).max_by(|&a, &b| {
+                let key = |c: usize| g.cell_centre[c][Z] - g.cell_centre[c][R];
+                key(a).total_cmp(&key(b))
+            })
+        };
+        let mu = fluid.viscosity_pa_s;
+        let n_faces = mesh.mesh.n_faces();
+        let n_cells = mesh.n_cells();
+        let momentum_solver = DirectSolver::new(&mesh, Factorisation::Lu);
+        let pressure_solver = DirectSolver::new(&mesh, Factorisation::Cholesky);
+        let matrices = [FvMatrix::zeros(&mesh), FvMatrix::zeros(&mesh)];
+        let correction_matrix = FvMatrix::zeros(&mesh);
+        let mut solver = SimpleSolver {
+            fluid,
+            settings,
+            boundaries,
+            reference_cell,
+            pressure_driven,
+            mu_face: vec![mu; n_faces],
+            mu_cell: vec![mu; n_cells],
+            momentum_solver,
+            pressure_solver,
+            matrices,
+            correction_matrix,
+            inlet_flux: 0.0,
+            previous: None,
+            mesh,
+        };
+        let flow = solver.initial_flow(0.0);
+        solver.inlet_flux = solver.inlet_mass_flux(&flow);
+        Ok(solver)
+    }
+
+    /// Effective dynamic viscosity per cell and face, Pa s (a turbulence model overrides these).
+    pub fn set_viscosity(&mut self, mu_cell: Vec<f64>, mu_face: Vec<f64>) {
+        self.mu_cell = mu_cell;
+        self.mu_face = mu_face;
+    }
+
+    /// The effective viscosity per face, Pa s.
+    pub fn mu_face(&self) -> &[f64] {
+        &self.mu_face
+    }
+
+    /// A starting state: uniform axial velocity `u0` (m/s), zero pressure, boundary fluxes set.
+    pub fn initial_flow(&self, u0: f64) -> Flow {
+        let m = &self.mesh;
+        let uz = Field::new(
+            m,
+            u0,
+            self.boundaries.face_conditions(m, |c, x| c.velocity(x)[Z]),
+        );
+        let ur = Field::new(
+            m,
+            0.0,
+            self.boundaries.face_conditions(m, |c, x| c.velocity(x)[R]),
+        );
+        let p = Field::new(
+            m,
+            0.0,
+            self.boundaries.face_conditions(m, |c, _| c.pressure()),
+        );
+        let u = [uz, ur];
+        let phi = pressure::interpolated_flux(m, self.fluid.density_kg_m3, &u);
+        Flow { u, p, phi }
+    }
+
+    /// Magnitude of the mass flux through the inlet patch, kg/s per radian.
+    fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
+        let g = &self.mesh.mesh;
+        let inlet: f64 = g
+            .patch(PatchKind::Inlet)
+            .map_or(0.0, |p| p.faces().map(|f| flow.phi[f].abs()).sum());
+        if inlet > 0.0 {
+            inlet
+        } else {
+            flow.phi.iter().map(|v| v.abs()).sum::<f64>().max(1e-300)
+        }
+    }
+
+    /// One outer iteration; returns its residuals.
+    pub fn iterate(&mut self, flow: &mut Flow, iteration: usize) -> Result<Residuals, SolverError> {
+        let mesh = &self.mesh;
+        let rho = self.fluid.density_kg_m3;
+        let s = self.settings;
+        let grad_p = green_gauss(mesh, &flow.p);
+        let grad_u = [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])];
+        let mut res = [0.0; 2];
+        let names = ["U_z", "U_r"];
+        for c in [Z, R] {
+            let inputs = MomentumInputs {
+                phi: &flow.phi,
+                u: &flow.u,
+                grad_u: [&grad_u[Z], &grad_u[R]],
+                grad_p: &grad_p,
+                mu_face: &self.mu_face,
+                mu_cell: &self.mu_cell,
+                scheme: s.convection,
+            };
+            let m = &mut self.matrices[c];
+            momentum::assemble(mesh, &inputs, c, m);
+            m.relax(s.relax_u, &flow.u[c].internal);
+            res[c] = m.normalised_residual(mesh, &flow.u[c].internal);
+        }
+        for c in [Z, R] {
+            let m = &self.matrices[c];
+            let mut x = flow.u[c].internal.clone();
+            self.momentum_solver
+                .solve(m, &mut x)
+                .map_err(|reason| SolverError::LinearSolve {
+                    equation: names[c],
+                    reason,
+                })?;
+            flow.u[c].internal = x;
+            flow.u[c].update_boundary(mesh);
+            check(iteration, names[c], res[c], &s)?;
+        }
+        // Rhie-Chow fluxes from the predicted velocity.
+        let g = &mesh.mesh;
+        let a_p = &self.matrices[Z].diag;
+        let rau: Vec<f64> = (0..g.n_cells())
+            .map(|i| g.cell_volume[i] / a_p[i])
+            .collect();
+        let rau_c: Vec<f64> = match s.coupling {
+            PressureCoupling::Simple => rau.clone(),
+            PressureCoupling::Simplec => {
+                let off = self.matrices[Z].sum_abs_off_diagonal(mesh);
+                (0..g.n_cells())
+                    .map(|i| g.cell_volume[i] / (a_p[i] - off[i]).max(1e-3 * a_p[i]))
+                    .collect()
+            }
+        };
+        let previous = self
+            .previous
+            .as_ref()
+            .map(|(a, b)| (a.as_slice(), b.as_slice()));
+        let mut phi = pressure::rhie_chow_flux(
+            mesh,
+            &RhieChowInputs {
+                rho,
+                u: &flow.u,
+                p: &flow.p,
+                grad_p: &grad_p,
+                rau: &rau,
+                relax_u: s.relax_u,
+                previous,
+                pressure_driven: &self.pressure_driven,
+            },
+        );
+        let imbalance: f64 = pressure::net_outflow(mesh, &phi)
+            .iter()
+            .map(|v| v.abs())
+            .sum();
+        let continuity = imbalance / self.inlet_flux;
+        check(iteration, "p", continuity, &s)?;
+        // Pressure correction.
+        let conditions: Vec<Condition> = flow
+            .p
+            .conditions
+            .iter()
+            .map(|c| {
+                if c.is_fixed() {
+                    Condition::FixedValue(0.0)
+                } else {
+                    Condition::ZeroGradient
+                }
+            })
+            .collect();
+        let mut p_corr = Field::new(mesh, 0.0, conditions);
+        let gamma = pressure::correction_diffusivity(mesh, rho, &rau_c);
+        pressure::assemble_correction(
+            mesh,
+            &gamma,
+            &p_corr,
+            &phi,
+            self.reference_cell,
+            &mut self.correction_matrix,
+        );
+        let mut x = vec![0.0; g.n_cells()];
+        self.pressure_solver
+            .solve(&self.correction_matrix, &mut x)
+            .map_err(|reason| SolverError::LinearSolve {
+                equation: "p",
+                reason,
+            })?;
+        p_corr.internal = x;
+        p_corr.update_boundary(mesh);
+        pressure::correct_flux(mesh, &gamma, &p_corr, &mut phi);
+        let grad_pc = green_gauss(mesh, &p_corr);
+        for c in [Z, R] {
+            for i in 0..g.n_cells() {
+                flow.u[c].internal[i] -= rau_c[i] * grad_pc[i][c];
+            }
+            flow.u[c].update_boundary(mesh);
+        }
+        let alpha_p = s.effective_relax_p();
+        for i in 0..g.n_cells() {
+            flow.p.internal[i] += alpha_p * p_corr.internal[i];
+        }
+        flow.p.update_boundary(mesh);
+        flow.phi = phi;
+        let interp = pressure::interpolated_flux(mesh, rho, &flow.u);
+        self.previous = Some((flow.phi.clone(), interp));
+        if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
+            return Err(SolverError::Diverged {
+                iteration,
+                equation: "p",
+                residual: f64::NAN,
+            });
+        }
+        Ok(Residuals {
+            iteration,
+            u_z: res[Z],
+            u_r: res[R],
+            continuity,
+        })
+    }
+
+    /// Iterates from `flow` until converged or `max_iterations`; `observe` sees every residual set.
+    pub fn solve(
+        &mut self,
+        mut flow: Flow,
+        mut observe: impl FnMut(&Residuals),
+    ) -> Result<Solution, SolverError> {
+        let mut history = Vec::new();
+        let mut converged = false;
+        self.previous = None;
+        for it in 1..=self.settings.max_iterations {
+            let r = self.iterate(&mut flow, it)?;
+            observe(&r);
+            history.push(r);
+            if r.max() < self.settings.tolerance {
+                converged = true;
+                break;
+            }
+        }
+        if let Some(r) = self.reference_cell {
+            let p_ref = flow.p.internal[r];
+            flow.p.internal.iter_mut().for_each(|p| *p -= p_ref);
+            flow.p.update_boundary(&self.mesh);
+        }
+        Ok(Solution {
+            flow,
+            history,
+            converged,
+        })
+    }
+}
+
+fn check(
+    iteration: usize,
+    equation: &'static str,
+    residual: f64,
+    s: &SolverSettings,
+) -> Result<(), SolverError> {
+    if residual.is_finite() && residual <= s.divergence_limit {
+        Ok(())
+    } else {
+        Err(SolverError::Diverged {
+            iteration,
+            equation,
+            residual,
+        })
+    }
+}

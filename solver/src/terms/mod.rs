@@ -1,0 +1,12 @@
+//! Implicit finite-volume terms (`fvm::`) that add their contributions to an [`crate::matrix::FvMatrix`].
+//!
+//! Each term serves any scalar transported quantity (u_z, u_r, k, epsilon): the momentum and
+//! turbulence equations are sums of these calls.
+
+pub mod convection;
+pub mod diffusion;
+pub mod source;
+
+pub use convection::convection;
+pub use diffusion::diffusion;
+pub use source::{explicit_source, implicit_source};

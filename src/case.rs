@@ -1,0 +1,452 @@
+//! The TOML case file: schema (serde), defaults and validation.
+//!
+//! Parsing is two-staged so that every mistake gets one clear message naming the key, the value
+//! and what is allowed: serde reads a permissive raw form (kind-dependent keys are optional,
+//! unknown keys are refused), then [`Case::from_raw`] checks each value and builds the geometry
+//! outline and the solver settings. See the README for the reference table of every key.
+
+use geometry::{MeshControls, Outline, PortEnd};
+use serde::Deserialize;
+use solver::{Fluid, SolverSettings};
+use thiserror::Error;
+
+/// A case-file value that cannot be used. Exit code 2.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{key} = {value}: {allowed}")]
+pub struct CaseError {
+    /// Dotted key, e.g. `flow.velocity`.
+    pub key: String,
+    /// The value as found (or `(missing)`).
+    pub value: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+fn bad(key: &str, value: impl std::fmt::Display, allowed: &str) -> CaseError {
+    CaseError {
+        key: key.to_string(),
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+fn missing(key: &str, allowed: &str) -> CaseError {
+    bad(key, "(missing)", allowed)
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    name: Option<String>,
+    fluid: Option<RawFluid>,
+    geometry: Option<RawGeometry>,
+    flow: Option<RawFlow>,
+    #[serde(default)]
+    mesh: MeshControls,
+    #[serde(default)]
+    solver: SolverSettings,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFluid {
+    density: Option<f64>,
+    viscosity: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum RawEnd {
+    Named(String),
+    Cone {
+        cone_half_angle_deg: f64,
+        mouth_diameter: Option<f64>,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGeometry {
+    kind: Option<String>,
+    reservoir_diameter: Option<f64>,
+    port_diameter: Option<f64>,
+    port_length: Option<f64>,
+    upstream_length: Option<f64>,
+    downstream_length: Option<f64>,
+    inlet: Option<RawEnd>,
+    outlet: Option<RawEnd>,
+    diameter: Option<f64>,
+    length: Option<f64>,
+    wall: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFlow {
+    model: Option<String>,
+    velocity: Option<f64>,
+    velocities: Option<Vec<f64>>,
+    sleeve: Option<String>,
+    outlet_boundary: Option<String>,
+    inlet_profile: Option<String>,
+}
+
+/// The outlet plane's condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutletKind {
+    /// Fixed static pressure (0 Pa gauge).
+    Pressure,
+    /// Uniform outflow velocity (the closed reservoir's end plug); pressure referenced at one cell.
+    Piston,
+}
+
+/// The inlet plane's velocity distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InletKind {
+    /// Uniform axial velocity.
+    Uniform,
+    /// Fully developed Hagen-Poiseuille profile (pipes only).
+    Parabolic,
+}
+
+/// The turbulence model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Model {
+    /// No turbulence model: laminar Navier-Stokes.
+    Laminar,
+}
+
+/// What kind of domain the case describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeometryKind {
+    /// A straight pipe.
+    Pipe,
+    /// A port between two reservoirs (sudden or conical ends).
+    Port,
+    /// A user-drawn port wall between two reservoirs.
+    Profile,
+}
+
+/// Flow conditions of a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlowSpec {
+    /// Turbulence model.
+    pub model: Model,
+    /// Relative (reservoir bulk) velocity for `solve`, m/s.
+    pub velocity: Option<f64>,
+    /// Velocities for `sweep`, m/s.
+    pub velocities: Vec<f64>,
+    /// True when the sleeve moves with the bulk velocity (port frame).
+    pub sleeve_moving: bool,
+    /// Outlet condition.
+    pub outlet: OutletKind,
+    /// Inlet velocity distribution.
+    pub inlet: InletKind,
+}
+
+/// A validated case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Case name, used in output.
+    pub name: String,
+    /// Fluid properties.
+    pub fluid: Fluid,
+    /// Domain kind.
+    pub kind: GeometryKind,
+    /// Domain outline.
+    pub outline: Outline,
+    /// Reservoir (or pipe) diameter at the inlet plane, m.
+    pub inlet_diameter_m: f64,
+    /// Narrowest wall diameter (the port bore), m.
+    pub port_diameter_m: f64,
+    /// Mesh controls.
+    pub mesh: MeshControls,
+    /// Flow conditions.
+    pub flow: FlowSpec,
+    /// SIMPLE controls.
+    pub solver: SolverSettings,
+}
+
+fn need(v: Option<f64>, key: &str, what: &str) -> Result<f64, CaseError> {
+    v.ok_or_else(|| missing(key, what))
+}
+
+/// Checks a relative velocity: finite, non-zero, |v| <= 100 m/s.
+pub fn check_velocity(key: &str, v: f64) -> Result<f64, CaseError> {
+    if v.is_finite() && v != 0.0 && v.abs() <= 100.0 {
+        Ok(v)
+    } else {
+        Err(bad(
+            key,
+            v,
+            "must be a finite, non-zero velocity in m/s with |v| <= 100 (zero flow has no damping coefficient; \
+             negative means reverse flow)",
+        ))
+    }
+}
+
+fn port_end(key: &str, raw: Option<RawEnd>, reservoir_d: f64) -> Result<PortEnd, CaseError> {
+    match raw {
+        None => Ok(PortEnd::Sudden),
+        Some(RawEnd::Named(s)) if s == "sudden" => Ok(PortEnd::Sudden),
+        Some(RawEnd::Named(s)) => Err(bad(
+            key,
+            format!("{s:?}"),
+            "must be \"sudden\" or { cone_half_angle_deg = <deg>, mouth_diameter = <m> }",
+        )),
+        Some(RawEnd::Cone {
+            cone_half_angle_deg,
+            mouth_diameter,
+        }) => Ok(PortEnd::Cone {
+            half_angle_deg: cone_half_angle_deg,
+            mouth_diameter_m: mouth_diameter.unwrap_or(reservoir_d),
+        }),
+    }
+}
+
+impl Case {
+    /// Parses and validates a case from TOML text.
+    pub fn from_toml(text: &str) -> Result<Case, anyhow::Error> {
+        let raw: RawCase = toml::from_str(text).map_err(|e| CaseError {
+            key: "case file".to_string(),
+            value: "(unreadable)".to_string(),
+            allowed: e.to_string().trim().replace('\n', " "),
+        })?;
+        Case::from_raw(raw)
+    }
+
+    fn from_raw(raw: RawCase) -> Result<Case, anyhow::Error> {
+        let name = raw
+            .name
+            .ok_or_else(|| missing("name", "a case name (string)"))?;
+        if name.trim().is_empty() || name.contains(['/', '\\']) {
+            return Err(bad(
+                "name",
+                format!("{name:?}"),
+                "a non-empty name without path separators",
+            )
+            .into());
+        }
+        let rf = raw
+            .fluid
+            .ok_or_else(|| missing("fluid", "a [fluid] table with density and viscosity"))?;
+        let density = need(rf.density, "fluid.density", "a density in kg/m^3 > 0")?;
+        let viscosity = need(
+            rf.viscosity,
+            "fluid.viscosity",
+            "a dynamic viscosity in Pa s > 0",
+        )?;
+        if !(density.is_finite() && density > 0.0) {
+            return Err(bad("fluid.density", density, "must be > 0 kg/m^3").into());
+        }
+        if !(viscosity.is_finite() && viscosity > 0.0) {
+            return Err(bad("fluid.viscosity", viscosity, "must be > 0 Pa s").into());
+        }
+        let g = raw
+            .geometry
+            .ok_or_else(|| missing("geometry", "a [geometry] table"))?;
+        let kind_name = g
+            .kind
+            .clone()
+            .ok_or_else(|| missing("geometry.kind", "\"pipe\", \"port\" or \"profile\""))?;
+        let length = "a length in m > 0";
+        let (kind, outline, inlet_d) = match kind_name.as_str() {
+            "pipe" => {
+                let d = need(g.diameter, "geometry.diameter", length)?;
+                let l = need(g.length, "geometry.length", length)?;
+                (GeometryKind::Pipe, Outline::pipe(d, l)?, d)
+            }
+            "port" => {
+                let big_d = need(g.reservoir_diameter, "geometry.reservoir_diameter", length)?;
+                let d = need(g.port_diameter, "geometry.port_diameter", length)?;
+                let l = need(g.port_length, "geometry.port_length", length)?;
+                let up = need(g.upstream_length, "geometry.upstream_length", length)?;
+                let down = need(g.downstream_length, "geometry.downstream_length", length)?;
+                let inlet = port_end("geometry.inlet", g.inlet, big_d)?;
+                let outlet = port_end("geometry.outlet", g.outlet, big_d)?;
+                (
+                    GeometryKind::Port,
+                    Outline::port(big_d, d, l, up, down, inlet, outlet)?,
+                    big_d,
+                )
+            }
+            "profile" => {
+                let big_d = need(g.reservoir_diameter, "geometry.reservoir_diameter", length)?;
+                let up = need(g.upstream_length, "geometry.upstream_length", length)?;
+                let down = need(g.downstream_length, "geometry.downstream_length", length)?;
+                let wall = g.wall.clone().ok_or_else(|| {
+                    missing(
+                        "geometry.wall",
+                        "a list of [z, r] points in m, z from the upstream port face",
+                    )
+                })?;
+                (
+                    GeometryKind::Profile,
+                    Outline::profile(big_d, up, down, &wall)?,
+                    big_d,
+                )
+            }
+            other => {
+                return Err(bad(
+                    "geometry.kind",
+                    format!("{other:?}"),
+                    "must be \"pipe\", \"port\" or \"profile\"",
+                )
+                .into())
+            }
+        };
+        let stray: &[(&str, bool)] = match kind {
+            GeometryKind::Pipe => &[
+                ("reservoir_diameter", g.reservoir_diameter.is_some()),
+                ("port_diameter", g.port_diameter.is_some()),
+                ("wall", g.wall.is_some()),
+            ],
+            GeometryKind::Port => &[
+                ("diameter", g.diameter.is_some()),
+                ("wall", g.wall.is_some()),
+            ],
+            GeometryKind::Profile => &[
+                ("diameter", g.diameter.is_some()),
+                ("port_diameter", g.port_diameter.is_some()),
+                ("port_length", g.port_length.is_some()),
+            ],
+        };
+        if let Some((k, _)) = stray.iter().find(|(_, present)| *present) {
+            return Err(bad(
+                &format!("geometry.{k}"),
+                "(given)",
+                &format!("is not a key of kind = {kind_name:?}"),
+            )
+            .into());
+        }
+        raw.mesh.validate()?;
+        let flow = flow_spec(raw.flow, kind)?;
+        validate_solver(&raw.solver)?;
+        let port_d = 2.0 * outline.r_min();
+        Ok(Case {
+            name,
+            fluid: Fluid {
+                density_kg_m3: density,
+                viscosity_pa_s: viscosity,
+            },
+            kind,
+            outline,
+            inlet_diameter_m: inlet_d,
+            port_diameter_m: port_d,
+            mesh: raw.mesh,
+            flow,
+            solver: raw.solver,
+        })
+    }
+
+    /// Bulk velocity in the narrowest section for a reservoir velocity `v`, m/s (continuity).
+    pub fn port_velocity(&self, v: f64) -> f64 {
+        v * (self.inlet_diameter_m / self.port_diameter_m).powi(2)
+    }
+
+    /// Reynolds number in the narrowest section, `rho V_port d / mu`.
+    pub fn port_reynolds(&self, v: f64) -> f64 {
+        self.fluid.density_kg_m3 * self.port_velocity(v).abs() * self.port_diameter_m
+            / self.fluid.viscosity_pa_s
+    }
+}
+
+fn flow_spec(raw: Option<RawFlow>, kind: GeometryKind) -> Result<FlowSpec, CaseError> {
+    let f = raw.ok_or_else(|| missing("flow", "a [flow] table"))?;
+    let model = match f.model.as_deref().unwrap_or("laminar") {
+        "laminar" => Model::Laminar,
+        other => {
+            return Err(bad(
+                "flow.model",
+                format!("{other:?}"),
+                "must be \"laminar\"",
+            ))
+        }
+    };
+    let velocity = f
+        .velocity
+        .map(|v| check_velocity("flow.velocity", v))
+        .transpose()?;
+    let velocities = f.velocities.unwrap_or_default();
+    for (i, &v) in velocities.iter().enumerate() {
+        check_velocity(&format!("flow.velocities[{i}]"), v)?;
+        if i > 0 && v <= velocities[i - 1] {
+            return Err(bad(
+                &format!("flow.velocities[{i}]"),
+                v,
+                &format!(
+                    "must be greater than the previous entry {} (the list must increase)",
+                    velocities[i - 1]
+                ),
+            ));
+        }
+    }
+    let sleeve_moving = match f.sleeve.as_deref().unwrap_or("moving") {
+        "moving" => true,
+        "stationary" => false,
+        other => {
+            return Err(bad(
+                "flow.sleeve",
+                format!("{other:?}"),
+                "must be \"moving\" or \"stationary\"",
+            ))
+        }
+    };
+    let outlet = match f.outlet_boundary.as_deref().unwrap_or("pressure") {
+        "pressure" => OutletKind::Pressure,
+        "piston" => OutletKind::Piston,
+        other => {
+            return Err(bad(
+                "flow.outlet_boundary",
+                format!("{other:?}"),
+                "must be \"pressure\" or \"piston\"",
+            ))
+        }
+    };
+    let inlet = match f.inlet_profile.as_deref().unwrap_or("uniform") {
+        "uniform" => InletKind::Uniform,
+        "parabolic" if kind == GeometryKind::Pipe => InletKind::Parabolic,
+        other => {
+            return Err(bad(
+                "flow.inlet_profile",
+                format!("{other:?}"),
+                "must be \"uniform\", or \"parabolic\" for kind = \"pipe\"",
+            ))
+        }
+    };
+    Ok(FlowSpec {
+        model,
+        velocity,
+        velocities,
+        sleeve_moving,
+        outlet,
+        inlet,
+    })
+}
+
+fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
+    let unit = |key: &str, v: f64| {
+        if v.is_finite() && v > 0.0 && v <= 1.0 {
+            Ok(())
+        } else {
+            Err(bad(key, v, "must lie in (0, 1]"))
+        }
+    };
+    unit("solver.relax_u", s.relax_u)?;
+    unit("solver.relax_p", s.relax_p)?;
+    unit("solver.relax_turbulence", s.relax_turbulence)?;
+    if s.max_iterations == 0 {
+        return Err(bad("solver.max_iterations", 0, "must be >= 1"));
+    }
+    if !(s.tolerance.is_finite() && s.tolerance > 0.0 && s.tolerance < 1.0) {
+        return Err(bad("solver.tolerance", s.tolerance, "must lie in (0, 1)"));
+    }
+    if !(s.divergence_limit.is_finite() && s.divergence_limit > 1.0) {
+        return Err(bad(
+            "solver.divergence_limit",
+            s.divergence_limit,
+            "must be > 1",
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,21 @@
+//! One module per subcommand, and the mapping from errors to exit codes.
+
+pub mod run;
+pub mod solve;
+
+use crate::case::CaseError;
+use geometry::GeometryError;
+use solver::SolverError;
+
+/// Exit code of a failed command: 2 for bad input, 3 for a diverged solve, 1 otherwise.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    for cause in e.chain() {
+        if cause.is::<CaseError>() || cause.is::<GeometryError>() {
+            return 2;
+        }
+        if let Some(SolverError::Diverged { .. }) = cause.downcast_ref::<SolverError>() {
+            return 3;
+        }
+    }
+    1
+}

@@ -1,0 +1,71 @@
+//! `portdamp solve CASE [--velocity V] [--out DIR]`.
+
+use crate::case::{Case, CaseError};
+use crate::output;
+use crate::pipeline::{self, Solved};
+use crate::progress::Progress;
+use anyhow::Context;
+use std::path::Path;
+
+/// Reads a case file; a missing or unreadable file is bad input (exit code 2).
+pub fn read_case(path: &Path) -> anyhow::Result<Case> {
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        key: "CASE".to_string(),
+        value: path.display().to_string(),
+        allowed: format!("must be a readable TOML case file ({e})"),
+    })?;
+    Case::from_toml(&text).with_context(|| format!("in {}", path.display()))
+}
+
+/// Solves `case` at `velocity` (or its flow.velocity) and writes the results to `out`.
+pub fn solve_case(
+    case: &Case,
+    velocity: Option<f64>,
+    out: &Path,
+    quiet: bool,
+) -> anyhow::Result<Solved> {
+    let v = match velocity.or(case.flow.velocity) {
+        Some(v) => crate::case::check_velocity("--velocity", v)?,
+        None => {
+            return Err(CaseError {
+                key: "flow.velocity".to_string(),
+                value: "(missing)".to_string(),
+                allowed: "give flow.velocity in the case file or --velocity, in m/s, non-zero"
+                    .to_string(),
+            }
+            .into())
+        }
+    };
+    let mut progress = Progress::new(&case.name, quiet);
+    let solved = pipeline::solve(case, v, |r| progress.update(r))?;
+    let s = &solved.summary;
+    progress.finish(&format!(
+        "{} after {} iterations ({:.2} s): dp_total {:.6e} Pa, force_z {:.6e} N, c {:.6e} N s/m",
+        if s.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        s.iterations,
+        s.wall_seconds,
+        s.dp_total_pa,
+        s.force_z_n,
+        s.damping_n_s_m
+    ));
+    output::write_fields(&out.join("fields.vtu"), &solved, case.fluid.density_kg_m3)?;
+    output::write_json(&out.join("summary.json"), s)?;
+    Ok(solved)
+}
+
+/// The `solve` subcommand.
+pub fn run(case: &Path, velocity: Option<f64>, out: &Path, quiet: bool) -> anyhow::Result<()> {
+    let case = read_case(case)?;
+    let solved = solve_case(&case, velocity, out, quiet)?;
+    if !solved.summary.converged {
+        eprintln!(
+            "warning: {} did not reach solver.tolerance = {:e} in {} iterations; results written but unconverged",
+            case.name, case.solver.tolerance, solved.summary.iterations
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! `portdamp`: damping of the tuning port of a hydraulic inertial vibration absorber by
+//! axisymmetric finite-volume CFD. Each subcommand is a short script over the crates.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use portdamp::commands;
+
+/// Axisymmetric (r-z) finite-volume CFD of absorber tuning ports: pressure drop, port force and
+/// damping coefficient versus port velocity.
+#[derive(Parser)]
+#[command(name = "portdamp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve one case at one velocity; write summary.json and fields.vtu.
+    Solve {
+        /// Case file (TOML); see the README for every key.
+        case: PathBuf,
+        /// Relative (reservoir bulk) velocity in m/s, overriding flow.velocity; negative = reverse flow.
+        #[arg(long, allow_negative_numbers = true)]
+        velocity: Option<f64>,
+        /// Output directory (created if needed).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Print no residuals.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Run the embedded default job (the seed sudden and conical ports) without any case file.
+    Run {
+        /// Output directory (one sub-directory per case).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Print no residuals.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Solve {
+            case,
+            velocity,
+            out,
+            quiet,
+        } => commands::solve::run(&case, velocity, &out, quiet),
+        Command::Run { out, quiet } => commands::run::run(&out, quiet),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(commands::exit_code(&e))
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! The one-way pipeline of a single solve: case -> outline -> mesh -> boundary conditions ->
+//! SIMPLE -> integrals. Reverse flow (negative velocity) is solved on the mirrored domain and its
+//! results are mapped back, so every reported quantity keeps the sign of the case's +z axis.
+
+use crate::case::{Case, InletKind, OutletKind};
+use anyhow::Context;
+use geometry::{quality, Mesh, PatchKind};
+use serde::Serialize;
+use solver::boundary::{
+    Axis, InletProfile, PatchCondition, PistonOutlet, PressureOutlet, VelocityInlet, Wall,
+};
+use solver::fvmesh::FvMesh;
+use solver::report;
+use solver::simple::Residuals;
+use solver::{SimpleSolver, Solution};
+use std::time::Instant;
+
+/// The figures of one solve, as written to `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Case name.
+    pub name: String,
+    /// Turbulence model name.
+    pub model: String,
+    /// Number of cells.
+    pub cells: usize,
+    /// Structured blocks of the mesh.
+    pub blocks: usize,
+    /// Largest face non-orthogonality, degrees.
+    pub max_non_orthogonality_deg: f64,
+    /// SIMPLE iterations run.
+    pub iterations: usize,
+    /// True when every residual fell below the tolerance.
+    pub converged: bool,
+    /// Relative (reservoir bulk) velocity, m/s; negative is reverse flow.
+    pub velocity_m_s: f64,
+    /// Bulk velocity in the narrowest section, m/s.
+    pub port_velocity_m_s: f64,
+    /// Reynolds number in the narrowest section.
+    pub reynolds_port: f64,
+    /// Area-averaged static pressure, inlet plane (z = 0) minus outlet plane, Pa.
+    pub dp_static_pa: f64,
+    /// Mass-flow-weighted total pressure, inlet plane minus outlet plane, Pa.
+    pub dp_total_pa: f64,
+    /// Axial force of the fluid on the port walls (pipe: its wall), full circle, +z, N.
+    pub force_z_n: f64,
+    /// Pressure part of `force_z_n`, N.
+    pub force_pressure_z_n: f64,
+    /// Viscous part of `force_z_n`, N.
+    pub force_viscous_z_n: f64,
+    /// Damping coefficient `force_z_n / velocity_m_s`, N s/m.
+    pub damping_n_s_m: f64,
+    /// Axial force of the fluid on the sleeve, full circle, N.
+    pub sleeve_force_z_n: f64,
+    /// Mass flow along +z through the domain, kg/s.
+    pub mass_flow_kg_s: f64,
+    /// Largest cell mass imbalance after the last correction, relative to the inlet mass flow.
+    pub max_mass_imbalance: f64,
+    /// Residuals of the last iteration.
+    pub final_residuals: Residuals,
+    /// Wall-clock time of mesh, set-up and solve, s.
+    pub wall_seconds: f64,
+}
+
+/// A solve's summary together with the solver state needed to write fields.
+pub struct Solved {
+    /// The figures.
+    pub summary: Summary,
+    /// The solver (mesh, boundary set) used.
+    pub solver: SimpleSolver,
+    /// The converged (or last) state.
+    pub solution: Solution,
+    /// True when the domain was mirrored for reverse flow.
+    pub mirrored: bool,
+}
+
+/// Patch conditions of `case` at a positive bulk velocity `u` (m/s), in mesh patch order.
+pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCondition>> {
+    let inlet_radius = case.inlet_diameter_m / 2.0;
+    mesh.patches
+        .iter()
+        .map(|p| -> Box<dyn PatchCondition> {
+            match p.kind {
+                PatchKind::Inlet => Box::new(VelocityInlet {
+                    mean_m_s: u,
+                    profile: match case.flow.inlet {
+                        InletKind::Uniform => InletProfile::Uniform,
+                        InletKind::Parabolic => InletProfile::Parabolic {
+                            radius_m: inlet_radius,
+                        },
+                    },
+                    turbulence: [0.0, 0.0],
+                }),
+                PatchKind::Outlet => match case.flow.outlet {
+                    OutletKind::Pressure => Box::new(PressureOutlet { pressure_pa: 0.0 }),
+                    OutletKind::Piston => Box::new(PistonOutlet { velocity_m_s: u }),
+                },
+                PatchKind::Sleeve => Box::new(Wall {
+                    velocity_m_s: [if case.flow.sleeve_moving { u } else { 0.0 }, 0.0],
+                }),
+                PatchKind::PortWall => Box::new(Wall {
+                    velocity_m_s: [0.0, 0.0],
+                }),
+                PatchKind::Axis => Box::new(Axis),
+            }
+        })
+        .collect()
+}
+
+/// Builds the solver for `case` at velocity `v` (m/s); the bool is true when mirrored.
+pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)> {
+    let mirrored = v < 0.0;
+    let outline = if mirrored {
+        case.outline.mirrored()
+    } else {
+        case.outline.clone()
+    };
+    let mesh = Mesh::build(&outline, &case.mesh)?;
+    quality::check(&mesh, &outline).map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
+    let patches = patch_conditions(case, &mesh, v.abs());
+    let solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
+    Ok((solver, mirrored))
+}
+
+/// Solves `case` at velocity `v` (m/s); `observe` sees the residuals of every iteration.
+pub fn solve(case: &Case, v: f64, observe: impl FnMut(&Residuals)) -> anyhow::Result<Solved> {
+    let start = Instant::now();
+    let (mut solver, mirrored) = build_solver(case, v)?;
+    let flow = solver.initial_flow(v.abs());
+    let solution = solver
+        .solve(flow, observe)
+        .with_context(|| format!("case {:?} at velocity {v} m/s", case.name))?;
+    let summary = summarise(case, v, &solver, &solution, start.elapsed().as_secs_f64())?;
+    Ok(Solved {
+        summary,
+        solver,
+        solution,
+        mirrored,
+    })
+}
+
+fn summarise(
+    case: &Case,
+    v: f64,
+    s: &SimpleSolver,
+    sol: &Solution,
+    seconds: f64,
+) -> anyhow::Result<Summary> {
+    let mesh = &s.mesh;
+    let flow = &sol.flow;
+    let rho = case.fluid.density_kg_m3;
+    let plane = |k| report::area_averaged_pressure(mesh, flow, k);
+    let total = |k| report::mass_weighted_total_pressure(mesh, flow, rho, k);
+    let missing = || anyhow::anyhow!("the mesh lacks an inlet or outlet patch");
+    let dp_static = plane(PatchKind::Inlet).ok_or_else(missing)?
+        - plane(PatchKind::Outlet).ok_or_else(missing)?;
+    let dp_total = total(PatchKind::Inlet).ok_or_else(missing)?
+        - total(PatchKind::Outlet).ok_or_else(missing)?;
+    let (fp, fv) = report::wall_force_z(mesh, flow, s.mu_face(), PatchKind::PortWall);
+    let (sp, sv) = report::wall_force_z(mesh, flow, s.mu_face(), PatchKind::Sleeve);
+    // Mirrored solves ran in z' = z_max - z: pressure drops along the flow and forces along +z' flip.
+    let sign = v.signum();
+    let last = *sol
+        .history
+        .last()
+        .ok_or_else(|| anyhow::anyhow!("no iterations were run"))?;
+    let q = quality::quality(&mesh.mesh);
+    let summary = Summary {
+        name: case.name.clone(),
+        model: "laminar".to_string(),
+        cells: mesh.n_cells(),
+        blocks: mesh.mesh.blocks,
+        max_non_orthogonality_deg: q.max_non_orthogonality_deg,
+        iterations: sol.history.len(),
+        converged: sol.converged,
+        velocity_m_s: v,
+        port_velocity_m_s: case.port_velocity(v),
+        reynolds_port: case.port_reynolds(v),
+        dp_static_pa: sign * dp_static,
+        dp_total_pa: sign * dp_total,
+        force_z_n: sign * (fp + fv),
+        force_pressure_z_n: sign * fp,
+        force_viscous_z_n: sign * fv,
+        damping_n_s_m: (fp + fv) / v.abs(),
+        sleeve_force_z_n: sign * (sp + sv),
+        mass_flow_kg_s: -sign * report::mass_flow(mesh, flow, PatchKind::Inlet),
+        max_mass_imbalance: report::max_mass_imbalance(mesh, flow),
+        final_residuals: last,
+        wall_seconds: seconds,
+    };
+    let numbers = [
+        summary.dp_static_pa,
+        summary.dp_total_pa,
+        summary.force_z_n,
+        summary.damping_n_s_m,
+        summary.sleeve_force_z_n,
+        summary.mass_flow_kg_s,
+    ];
+    if numbers.iter().any(|x| !x.is_finite()) {
+        anyhow::bail!(
+            "case {:?} at {v} m/s produced a non-finite integral: {summary:?}",
+            case.name
+        );
+    }
+    Ok(summary)
+}

@@ -1,0 +1,53 @@
+//! Residual reporting during a solve: a live line on a terminal, periodic log lines otherwise.
+
+use solver::simple::Residuals;
+use std::io::{IsTerminal, Write};
+
+/// Prints residuals of a running solve to stderr.
+pub struct Progress {
+    label: String,
+    every: usize,
+    terminal: bool,
+    quiet: bool,
+}
+
+impl Progress {
+    /// A reporter for the solve called `label`; `quiet` prints nothing.
+    pub fn new(label: &str, quiet: bool) -> Progress {
+        Progress {
+            label: label.to_string(),
+            every: 50,
+            terminal: std::io::stderr().is_terminal(),
+            quiet,
+        }
+    }
+
+    /// Reports one iteration's residuals.
+    pub fn update(&mut self, r: &Residuals) {
+        if self.quiet {
+            return;
+        }
+        let line = format!(
+            "{} iter {:>5}  U_z {:9.3e}  U_r {:9.3e}  continuity {:9.3e}",
+            self.label, r.iteration, r.u_z, r.u_r, r.continuity
+        );
+        let mut err = std::io::stderr();
+        if self.terminal {
+            let _ = write!(err, "\r{line}");
+            let _ = err.flush();
+        } else if r.iteration == 1 || r.iteration.is_multiple_of(self.every) {
+            let _ = writeln!(err, "{line}");
+        }
+    }
+
+    /// Ends the live line.
+    pub fn finish(&self, message: &str) {
+        if self.quiet {
+            return;
+        }
+        if self.terminal {
+            eprintln!();
+        }
+        eprintln!("{} {message}", self.label);
+    }
+}
