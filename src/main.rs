@@ -32,6 +32,14 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Mesh a case, check the mesh invariants, print its quality and write mesh.vtu.
+    Mesh {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Run the embedded default job (the seed sudden and conical ports) without any case file.
     Run {
         /// Output directory (one sub-directory per case).
@@ -52,6 +60,7 @@ fn main() -> ExitCode {
             out,
             quiet,
         } => commands::solve::run(&case, velocity, &out, quiet),
+        Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),
     };
     match result {

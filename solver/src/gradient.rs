@@ -33,3 +33,49 @@ pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
     }
     g
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::Condition;
+    use geometry::{Mesh, MeshControls, Outline, PortEnd};
+
+    fn port_mesh() -> FvMesh {
+        let cone = PortEnd::Cone { half_angle_deg: 30.0, mouth_diameter_m: 0.066 };
+        let o = Outline::port(0.16, 0.022, 0.1, 0.003, 0.003, cone, PortEnd::Sudden).unwrap();
+        FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap())
+    }
+
+    fn field(mesh: &FvMesh, f: impl Fn([f64; 2]) -> f64) -> Field {
+        let g = &mesh.mesh;
+        let nb = g.n_faces() - g.n_internal();
+        let mut out = Field::new(mesh, 0.0, vec![Condition::ZeroGradient; nb]);
+        out.internal = g.cell_centre.iter().map(|&x| f(x)).collect();
+        for b in 0..nb {
+            out.boundary[b] = f(g.face_centre[g.n_internal() + b]);
+        }
+        out
+    }
+
+    #[test]
+    fn uniform_pressure_exerts_no_force_on_any_cell() {
+        let mesh = port_mesh();
+        let g = green_gauss(&mesh, &field(&mesh, |_| 1.0e5));
+        for (c, v) in g.iter().enumerate() {
+            let scale = 1.0e5 * mesh.mesh.cell_area[c] / mesh.mesh.cell_volume[c];
+            assert!(v[Z].abs() < 1e-10 * scale && v[R].abs() < 1e-10 * scale, "cell {c}: {v:?}");
+        }
+    }
+
+    #[test]
+    fn linear_fields_have_their_exact_gradient_on_orthogonal_columns() {
+        // On the rectangular pipe-like part (all faces axis-aligned) Green-Gauss with linear
+        // interpolation and the side-face term is exact for fields linear in z and r.
+        let o = Outline::pipe(0.02, 0.1).unwrap();
+        let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
+        let g = green_gauss(&mesh, &field(&mesh, |x| 3.0 * x[Z] - 7.0 * x[R] + 2.0));
+        for v in &g {
+            assert!((v[Z] - 3.0).abs() < 1e-8 && (v[R] + 7.0).abs() < 1e-8, "{v:?}");
+        }
+    }
+}

@@ -85,3 +85,20 @@ pub fn max_mass_imbalance(mesh: &FvMesh, flow: &Flow) -> f64 {
     let inlet = mass_flow(mesh, flow, PatchKind::Inlet).abs() / (2.0 * PI);
     net.iter().fold(0.0, |m: f64, v| m.max(v.abs())) / inlet.max(1e-300)
 }
+
+/// Axial momentum flux `sum_f phi_f u_z,f` out through the faces of `kind`, full circle, N.
+pub fn momentum_flux_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f64 {
+    let ni = mesh.n_internal();
+    mesh.mesh.patch(kind).map_or(0.0, |p| {
+        2.0 * PI * p.faces().map(|f| flow.phi[f] * flow.u[Z].boundary[f - ni]).sum::<f64>()
+    })
+}
+
+/// Axial pressure force `sum_f p_f S_f,z` of the faces of `kind` on the fluid inside, full circle, N.
+pub fn plane_pressure_force_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f64 {
+    let ni = mesh.n_internal();
+    let g = &mesh.mesh;
+    g.patch(kind).map_or(0.0, |p| {
+        -2.0 * PI * p.faces().map(|f| flow.p.boundary[f - ni] * g.face_area_vector[f][Z]).sum::<f64>()
+    })
+}

@@ -1,0 +1,116 @@
+//! The command line as a user meets it: bad input exits with code 2 and one message naming the key,
+//! the value and what is allowed; a diverging solve exits non-zero naming iteration and equation
+//! and writes no file; a good solve writes summary.json and fields.vtu.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_portdamp");
+
+fn seed(file: &str) -> String {
+    std::fs::read_to_string(format!("{}/cases/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("portdamp-cli-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `portdamp solve` on `text`; returns (exit code, stderr, output dir).
+fn solve(tag: &str, text: &str) -> (i32, String, PathBuf) {
+    let dir = scratch(tag);
+    let case = dir.join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args(["solve", case.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out)
+}
+
+fn expect_bad_input(tag: &str, text: &str, needle: &str) {
+    let (code, err, out) = solve(tag, text);
+    assert_eq!(code, 2, "{tag}: exit {code}, stderr: {err}");
+    assert!(err.contains(needle), "{tag}: {err:?} lacks {needle:?}");
+    assert_eq!(err.lines().filter(|l| l.starts_with("error")).count(), 1, "{tag}: {err}");
+    assert!(!err.contains("panicked"), "{tag}: {err}");
+    assert!(!out.exists(), "{tag}: output written for bad input");
+}
+
+#[test]
+fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
+    let sudden = seed("seed-sudden.toml");
+    let conical = seed("seed-conical.toml");
+    let cases = [
+        ("missing", sudden.replace("port_diameter = 0.022", ""), "geometry.port_diameter = (missing)"),
+        ("negative", sudden.replace("port_length = 0.205", "port_length = -0.205"), "geometry.port_length = -0.205: must be"),
+        ("zero", sudden.replace("upstream_length = 0.0027", "upstream_length = 0.0"), "geometry.upstream_length = 0: must be"),
+        ("port>=reservoir", sudden.replace("port_diameter = 0.022", "port_diameter = 0.16"), "geometry.port_diameter = 0.16: must be < geometry.reservoir_diameter"),
+        ("angle", conical.replacen("cone_half_angle_deg = 30.0", "cone_half_angle_deg = 90.0", 1), "geometry.inlet.cone_half_angle_deg = 90: must lie in (0, 90)"),
+        ("angle0", conical.replacen("cone_half_angle_deg = 30.0", "cone_half_angle_deg = 0.0", 1), "geometry.inlet.cone_half_angle_deg = 0: must lie in (0, 90)"),
+        ("cones", conical.replace("port_length = 0.205", "port_length = 0.05"), "geometry.port_length = 0.05: must be >= the cone lengths"),
+        ("zero-cells", format!("{sudden}\n[mesh]\nradial_cells = 0\n"), "mesh.radial_cells = 0: must be >= 2"),
+        ("unknown-key", sudden.replace("[flow]", "[flow]\nvelocty = 1.0"), "unknown field `velocty`"),
+        ("zero-velocity", sudden.replace("velocity = 0.0002 ", "velocity = 0.0 "), "flow.velocity = 0: must be a finite, non-zero velocity"),
+        ("model", sudden.replace("model = \"laminar\"", "model = \"spalart\""), "flow.model = \"spalart\""),
+        ("relax", format!("{sudden}\n[solver]\nrelax_u = 1.5\n"), "solver.relax_u = 1.5: must lie in (0, 1]"),
+    ];
+    for (tag, text, needle) in &cases {
+        expect_bad_input(tag, text, needle);
+    }
+}
+
+#[test]
+fn self_intersecting_profile_exits_2() {
+    let profile = seed("profile-example.toml");
+    let start = profile.find("wall = [").unwrap();
+    let end = start + profile[start..].find("\n]\n").unwrap() + 3;
+    let text = format!(
+        "{}wall = [[0.0, 0.02], [0.06, 0.01], [0.04, 0.005], [0.05, 0.03], [0.1, 0.01]]{}",
+        &profile[..start],
+        &profile[end..]
+    );
+    expect_bad_input("self-intersecting", &text, "geometry.wall: self-intersecting");
+}
+
+#[test]
+fn unreadable_case_file_exits_2() {
+    let o = Command::new(BIN).args(["solve", "/nonexistent/case.toml", "--quiet"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("CASE = /nonexistent/case.toml"));
+}
+
+#[test]
+fn diverging_solve_stops_naming_iteration_and_equation() {
+    // Full SIMPLE steps with no relaxation and central differencing at Re_port ~ 58 000.
+    let text = seed("seed-sudden.toml").replace("velocity = 0.0002 ", "velocity = 0.05 ")
+        + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n";
+    let (code, err, out) = solve("diverge", &text);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("diverged at iteration") && err.contains("equation"), "{err}");
+    assert!(!out.join("summary.json").exists() && !out.join("fields.vtu").exists());
+}
+
+#[test]
+fn laminar_port_solve_writes_summary_and_fields() {
+    let (code, err, out) = solve("good", &seed("port-laminar.toml"));
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "name", "cells", "iterations", "converged", "velocity_m_s", "dp_static_pa", "dp_total_pa",
+        "force_z_n", "damping_n_s_m", "wall_seconds",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["converged"], true);
+    let c = summary["damping_n_s_m"].as_f64().unwrap();
+    let f = summary["force_z_n"].as_f64().unwrap();
+    let v = summary["velocity_m_s"].as_f64().unwrap();
+    assert!((c - f / v).abs() <= 1e-12 * c.abs());
+    let vtu = std::fs::read_to_string(out.join("fields.vtu")).unwrap();
+    assert!(vtu.contains("Name=\"U\"") && vtu.contains("Name=\"p\""));
+}
