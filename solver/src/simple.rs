@@ -10,7 +10,7 @@ use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
 use crate::gradient::green_gauss;
-use crate::linear::{DirectSolver, Factorisation};
+use crate::linear::{BiCgStab, DirectSolver, Factorisation, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::momentum::{self, MomentumInputs};
 use crate::pressure::{self, RhieChowInputs};
@@ -75,7 +75,7 @@ pub struct SimpleSolver {
     pressure_driven: Vec<bool>,
     mu_face: Vec<f64>,
     mu_cell: Vec<f64>,
-    momentum_solver: DirectSolver,
+    momentum_solver: BiCgStab,
     pressure_solver: DirectSolver,
     matrices: [FvMatrix; 2],
     correction_matrix: FvMatrix,
@@ -110,7 +110,7 @@ impl SimpleSolver {
         let mu = fluid.viscosity_pa_s;
         let n_faces = mesh.mesh.n_faces();
         let n_cells = mesh.n_cells();
-        let momentum_solver = DirectSolver::new(&mesh, Factorisation::Lu);
+        let momentum_solver = BiCgStab::new(&mesh);
         let pressure_solver = DirectSolver::new(&mesh, Factorisation::Cholesky);
         let matrices = [FvMatrix::zeros(&mesh), FvMatrix::zeros(&mesh)];
         let correction_matrix = FvMatrix::zeros(&mesh);
@@ -208,14 +208,15 @@ impl SimpleSolver {
         }
         for c in [Z, R] {
             let m = &self.matrices[c];
-            let mut x = flow.u[c].internal.clone();
-            self.momentum_solver
-                .solve(m, &mut x)
-                .map_err(|reason| SolverError::LinearSolve {
+            let controls = KrylovControls::default();
+            let rep = self.momentum_solver.solve(m, &mut flow.u[c].internal, &controls);
+            if !rep.final_residual.is_finite() {
+                return Err(SolverError::Diverged {
+                    iteration,
                     equation: names[c],
-                    reason,
-                })?;
-            flow.u[c].internal = x;
+                    residual: rep.final_residual,
+                });
+            }
             flow.u[c].update_boundary(mesh);
             check(iteration, names[c], res[c], &s)?;
         }

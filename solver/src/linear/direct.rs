@@ -1,4 +1,4 @@
-//! Sparse linear solves of [`FvMatrix`] systems with faer.
+//! Direct sparse solves of [`FvMatrix`] systems with faer.
 //!
 //! The compressed-column pattern is built once from the face addressing (`n + 2 n_internal`
 //! entries) together with the position of every diagonal, upper and lower coefficient, so each

@@ -1,0 +1,212 @@
+//! BiCGStab (van der Vorst 1992) preconditioned with diagonal-incomplete LU (DILU), both on the
+//! face addressing of [`FvMatrix`], as OpenFOAM's `PBiCGStab` + `DILU`.
+//!
+//! DILU keeps the off-diagonals of `A` and modifies only the diagonal:
+//! `D_N <- D_N - upper_f lower_f / D_P` over faces in owner order, so `M = (D + L) D^-1 (D + U)`.
+//! Faces are stored sorted by owner with owner < neighbour, which makes the forward and backward
+//! sweeps a single pass over the faces each. Written by hand because no Rust crate offers a
+//! Krylov solver on this (lduMatrix) storage, and converting to CSR every iteration would cost
+//! more than the solve.
+
+use crate::fvmesh::FvMesh;
+use crate::matrix::FvMatrix;
+
+/// Stopping rules of an iterative solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KrylovControls {
+    /// Stop when the normalised residual falls below this.
+    pub tolerance: f64,
+    /// ... or when it has fallen by this factor from its initial value.
+    pub relative_tolerance: f64,
+    /// Largest number of iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for KrylovControls {
+    fn default() -> Self {
+        KrylovControls { tolerance: 1e-14, relative_tolerance: 1e-3, max_iterations: 500 }
+    }
+}
+
+/// Outcome of an iterative solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KrylovReport {
+    /// Iterations used.
+    pub iterations: usize,
+    /// Normalised residual before the solve.
+    pub initial_residual: f64,
+    /// Normalised residual after the solve.
+    pub final_residual: f64,
+}
+
+/// BiCGStab-DILU workspace bound to a mesh.
+#[derive(Debug, Clone)]
+pub struct BiCgStab {
+    owner: Vec<usize>,
+    neighbour: Vec<usize>,
+    r_diag: Vec<f64>,
+    work: [Vec<f64>; 7],
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl BiCgStab {
+    /// A workspace for matrices on `mesh`.
+    pub fn new(mesh: &FvMesh) -> BiCgStab {
+        let n = mesh.n_cells();
+        let ni = mesh.n_internal();
+        BiCgStab {
+            owner: mesh.mesh.owner[..ni].to_vec(),
+            neighbour: mesh.mesh.neighbour.clone(),
+            r_diag: vec![0.0; n],
+            work: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    fn multiply(&self, m: &FvMatrix, x: &[f64], out: &mut [f64]) {
+        for i in 0..x.len() {
+            out[i] = m.diag[i] * x[i];
+        }
+        for f in 0..self.owner.len() {
+            let (p, n) = (self.owner[f], self.neighbour[f]);
+            out[p] += m.upper[f] * x[n];
+            out[n] += m.lower[f] * x[p];
+        }
+    }
+
+    fn factorise(&mut self, m: &FvMatrix) {
+        self.r_diag.copy_from_slice(&m.diag);
+        for f in 0..self.owner.len() {
+            let (p, n) = (self.owner[f], self.neighbour[f]);
+            self.r_diag[n] -= m.upper[f] * m.lower[f] / self.r_diag[p];
+        }
+        for d in &mut self.r_diag {
+            *d = 1.0 / *d;
+        }
+    }
+
+    fn precondition(&self, m: &FvMatrix, r: &[f64], w: &mut [f64]) {
+        for i in 0..r.len() {
+            w[i] = self.r_diag[i] * r[i];
+        }
+        for f in 0..self.owner.len() {
+            let (p, n) = (self.owner[f], self.neighbour[f]);
+            w[n] -= self.r_diag[n] * m.lower[f] * w[p];
+        }
+        for f in (0..self.owner.len()).rev() {
+            let (p, n) = (self.owner[f], self.neighbour[f]);
+            w[p] -= self.r_diag[p] * m.upper[f] * w[n];
+        }
+    }
+
+    /// Solves `m x = m.source` from the initial guess in `x`.
+    pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64], c: &KrylovControls) -> KrylovReport {
+        let n = x.len();
+        self.factorise(m);
+        let mut w = std::mem::take(&mut self.work);
+        let [r, r0, p, v, y, s, t] = &mut w;
+        // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|.
+        let mean = x.iter().sum::<f64>() / n as f64;
+        y.fill(mean);
+        self.multiply(m, y, t);
+        self.multiply(m, x, v);
+        let norm = (0..n)
+            .map(|i| (v[i] - t[i]).abs() + (m.source[i] - t[i]).abs())
+            .sum::<f64>()
+            + 1e-300;
+        for i in 0..n {
+            r[i] = m.source[i] - v[i];
+        }
+        let residual = |r: &[f64]| r.iter().map(|v| v.abs()).sum::<f64>() / norm;
+        let initial = residual(r);
+        let mut report = KrylovReport { iterations: 0, initial_residual: initial, final_residual: initial };
+        let target = c.tolerance.max(c.relative_tolerance * initial);
+        if initial <= target {
+            self.work = w;
+            return report;
+        }
+        r0.copy_from_slice(r);
+        p.fill(0.0);
+        v.fill(0.0);
+        let (mut rho, mut alpha, mut omega) = (1.0f64, 1.0f64, 1.0f64);
+        for it in 1..=c.max_iterations {
+            let rho_new = dot(r0, r);
+            if rho_new == 0.0 || omega == 0.0 {
+                break;
+            }
+            let beta = (rho_new / rho) * (alpha / omega);
+            rho = rho_new;
+            for i in 0..n {
+                p[i] = r[i] + beta * (p[i] - omega * v[i]);
+            }
+            self.precondition(m, p, y);
+            self.multiply(m, y, v);
+            let r0v = dot(r0, v);
+            if r0v == 0.0 {
+                break;
+            }
+            alpha = rho / r0v;
+            for i in 0..n {
+                s[i] = r[i] - alpha * v[i];
+                x[i] += alpha * y[i];
+            }
+            report.iterations = it;
+            report.final_residual = residual(s);
+            if report.final_residual <= target {
+                break;
+            }
+            self.precondition(m, s, y);
+            self.multiply(m, y, t);
+            let tt = dot(t, t);
+            omega = if tt > 0.0 { dot(t, s) / tt } else { 0.0 };
+            for i in 0..n {
+                x[i] += omega * y[i];
+                r[i] = s[i] - omega * t[i];
+            }
+            report.final_residual = residual(r);
+            if report.final_residual <= target || !report.final_residual.is_finite() {
+                break;
+            }
+        }
+        self.work = w;
+        report
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::{DirectSolver, Factorisation};
+    use geometry::{Mesh, MeshControls, Outline, PortEnd};
+
+    #[test]
+    fn bicgstab_matches_the_direct_solve_of_a_convection_diffusion_matrix() {
+        let o = Outline::port(0.1, 0.02, 0.05, 0.003, 0.003, PortEnd::Sudden, PortEnd::Sudden).unwrap();
+        let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
+        let mut m = FvMatrix::zeros(&mesh);
+        // A non-symmetric M-matrix: diffusion plus upwind convection with a varying flux.
+        for f in 0..mesh.n_internal() {
+            let (p, q) = (mesh.mesh.owner[f], mesh.mesh.neighbour[f]);
+            let d = 1.0 + (f % 7) as f64;
+            let flux = ((f % 5) as f64 - 2.0) * 0.7;
+            m.diag[p] += d + flux.max(0.0);
+            m.diag[q] += d + (-flux).max(0.0);
+            m.upper[f] = -d + flux.min(0.0);
+            m.lower[f] = -d - flux.max(0.0);
+        }
+        for c in 0..mesh.n_cells() {
+            m.diag[c] += 0.01;
+            m.source[c] = ((c * 37) % 11) as f64 - 5.0;
+        }
+        let mut exact = vec![0.0; mesh.n_cells()];
+        DirectSolver::new(&mesh, Factorisation::Lu).solve(&m, &mut exact).unwrap();
+        let mut x = vec![0.0; mesh.n_cells()];
+        let controls = KrylovControls { tolerance: 1e-13, relative_tolerance: 0.0, max_iterations: 2000 };
+        let rep = BiCgStab::new(&mesh).solve(&m, &mut x, &controls);
+        let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = x.iter().zip(&exact).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(err < 1e-8 * scale, "error {err} after {rep:?}");
+    }
+}
