@@ -10,7 +10,10 @@ fn main() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/port-laminar.toml");
     let base = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
     let v = base.flow.velocity.unwrap();
-    println!("{:>8} {:>8} {:>14} {:>11} {:>12} {:>10}", "radial", "cells", "s/iteration", "iterations", "solve s", "converged");
+    println!(
+        "{:>8} {:>8} {:>14} {:>11} {:>12} {:>10}",
+        "radial", "cells", "s/iteration", "iterations", "solve s", "converged"
+    );
     for radial in [8, 16, 32] {
         let mut case = base.clone();
         case.mesh.radial_cells = radial;
@@ -30,7 +33,12 @@ fn main() {
         let total = t.elapsed().as_secs_f64();
         println!(
             "{:>8} {:>8} {:>14.5} {:>11} {:>12.3} {:>10}",
-            radial, solved.summary.cells, per_iteration, solved.summary.iterations, total, solved.summary.converged
+            radial,
+            solved.summary.cells,
+            per_iteration,
+            solved.summary.iterations,
+            total,
+            solved.summary.converged
         );
     }
 }

@@ -89,6 +89,8 @@ struct RawFlow {
     sleeve: Option<String>,
     outlet_boundary: Option<String>,
     inlet_profile: Option<String>,
+    turbulence_intensity: Option<f64>,
+    turbulence_length_scale: Option<f64>,
 }
 
 /// The outlet plane's condition.
@@ -114,6 +116,18 @@ pub enum InletKind {
 pub enum Model {
     /// No turbulence model: laminar Navier-Stokes.
     Laminar,
+    /// Standard k-epsilon with log-law wall functions.
+    KEpsilon,
+}
+
+impl Model {
+    /// The case-file name of the model.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Laminar => "laminar",
+            Model::KEpsilon => "k-epsilon",
+        }
+    }
 }
 
 /// What kind of domain the case describes.
@@ -142,6 +156,10 @@ pub struct FlowSpec {
     pub outlet: OutletKind,
     /// Inlet velocity distribution.
     pub inlet: InletKind,
+    /// Inlet turbulence intensity `u'/U` (fraction), for k-epsilon.
+    pub turbulence_intensity: f64,
+    /// Inlet turbulence length scale, m, for k-epsilon (default 0.07 x inlet diameter).
+    pub turbulence_length_scale_m: f64,
 }
 
 /// A validated case.
@@ -320,7 +338,7 @@ impl Case {
             .into());
         }
         raw.mesh.validate()?;
-        let flow = flow_spec(raw.flow, kind)?;
+        let flow = flow_spec(raw.flow, kind, inlet_d)?;
         validate_solver(&raw.solver)?;
         let port_d = 2.0 * outline.r_min();
         Ok(Case {
@@ -351,15 +369,20 @@ impl Case {
     }
 }
 
-fn flow_spec(raw: Option<RawFlow>, kind: GeometryKind) -> Result<FlowSpec, CaseError> {
+fn flow_spec(
+    raw: Option<RawFlow>,
+    kind: GeometryKind,
+    inlet_diameter_m: f64,
+) -> Result<FlowSpec, CaseError> {
     let f = raw.ok_or_else(|| missing("flow", "a [flow] table"))?;
     let model = match f.model.as_deref().unwrap_or("laminar") {
         "laminar" => Model::Laminar,
+        "k-epsilon" => Model::KEpsilon,
         other => {
             return Err(bad(
                 "flow.model",
                 format!("{other:?}"),
-                "must be \"laminar\"",
+                "must be \"laminar\" or \"k-epsilon\"",
             ))
         }
     };
@@ -414,7 +437,28 @@ fn flow_spec(raw: Option<RawFlow>, kind: GeometryKind) -> Result<FlowSpec, CaseE
             ))
         }
     };
+    let turbulence_intensity = f.turbulence_intensity.unwrap_or(0.05);
+    if !(turbulence_intensity.is_finite()
+        && turbulence_intensity > 0.0
+        && turbulence_intensity <= 1.0)
+    {
+        return Err(bad(
+            "flow.turbulence_intensity",
+            turbulence_intensity,
+            "must lie in (0, 1] (a fraction: 0.05 is 5 %)",
+        ));
+    }
+    let turbulence_length_scale_m = f.turbulence_length_scale.unwrap_or(0.07 * inlet_diameter_m);
+    if !(turbulence_length_scale_m.is_finite() && turbulence_length_scale_m > 0.0) {
+        return Err(bad(
+            "flow.turbulence_length_scale",
+            turbulence_length_scale_m,
+            "must be a length in m > 0",
+        ));
+    }
     Ok(FlowSpec {
+        turbulence_intensity,
+        turbulence_length_scale_m,
         model,
         velocity,
         velocities,

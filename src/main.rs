@@ -32,6 +32,18 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Solve every velocity of flow.velocities (in parallel) into the damping table damping.csv/json,
+    /// one VTU per point with sweep.pvd, and SVG plots of pressure drop, force and damping.
+    Sweep {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Mesh a case, check the mesh invariants, print its quality and write mesh.vtu.
     Mesh {
         /// Case file (TOML).
@@ -60,6 +72,7 @@ fn main() -> ExitCode {
             out,
             quiet,
         } => commands::solve::run(&case, velocity, &out, quiet),
+        Command::Sweep { case, out, quiet } => commands::sweep::run(&case, &out, quiet),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),
     };

@@ -2,9 +2,9 @@
 //! SIMPLE -> integrals. Reverse flow (negative velocity) is solved on the mirrored domain and its
 //! results are mapped back, so every reported quantity keeps the sign of the case's +z axis.
 
-use crate::case::{Case, InletKind, OutletKind};
+use crate::case::{Case, InletKind, Model, OutletKind};
 use anyhow::Context;
-use geometry::{quality, Mesh, PatchKind};
+use geometry::{quality, Mesh, PatchKind, R, Z};
 use serde::Serialize;
 use solver::boundary::{
     Axis, InletProfile, PatchCondition, PistonOutlet, PressureOutlet, VelocityInlet, Wall,
@@ -12,6 +12,7 @@ use solver::boundary::{
 use solver::fvmesh::FvMesh;
 use solver::report;
 use solver::simple::Residuals;
+use solver::turbulence::inlet_turbulence;
 use solver::{SimpleSolver, Solution};
 use std::time::Instant;
 
@@ -30,8 +31,12 @@ pub struct Summary {
     pub max_non_orthogonality_deg: f64,
     /// SIMPLE iterations run.
     pub iterations: usize,
-    /// True when every residual fell below the tolerance.
+    /// True when the solve converged: by residuals, or with the integrals settled on a plateau.
     pub converged: bool,
+    /// How it converged: "residuals", "integrals" (continuity on a plateau) or "not-converged".
+    pub convergence: solver::monitor::Convergence,
+    /// Relative variation of dp_total and force_z over the last settling window.
+    pub integral_variation: Option<f64>,
     /// Relative (reservoir bulk) velocity, m/s; negative is reverse flow.
     pub velocity_m_s: f64,
     /// Bulk velocity in the narrowest section, m/s.
@@ -42,6 +47,12 @@ pub struct Summary {
     pub dp_static_pa: f64,
     /// Mass-flow-weighted total pressure, inlet plane minus outlet plane, Pa.
     pub dp_total_pa: f64,
+    /// Total-pressure loss from the inlet plane to the port's mid-length plane, Pa.
+    pub dp_inlet_pa: f64,
+    /// Total-pressure loss from the port's mid-length plane to the outlet plane, Pa.
+    pub dp_outlet_pa: f64,
+    /// Axial position of the plane used as the port's mid-length plane, m.
+    pub mid_plane_z_m: f64,
     /// Axial force of the fluid on the port walls (pipe: its wall), full circle, +z, N.
     pub force_z_n: f64,
     /// Pressure part of `force_z_n`, N.
@@ -56,6 +67,12 @@ pub struct Summary {
     pub mass_flow_kg_s: f64,
     /// Largest cell mass imbalance after the last correction, relative to the inlet mass flow.
     pub max_mass_imbalance: f64,
+    /// Smallest first-cell y+ on the port walls (k-epsilon: y* = C_mu^1/4 k^1/2 y / nu).
+    pub yplus_min: f64,
+    /// Largest first-cell y+ on the port walls.
+    pub yplus_max: f64,
+    /// Area-weighted mean first-cell y+ on the port walls.
+    pub yplus_mean: f64,
     /// Residuals of the last iteration.
     pub final_residuals: Residuals,
     /// Wall-clock time of mesh, set-up and solve, s.
@@ -77,6 +94,7 @@ pub struct Solved {
 /// Patch conditions of `case` at a positive bulk velocity `u` (m/s), in mesh patch order.
 pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCondition>> {
     let inlet_radius = case.inlet_diameter_m / 2.0;
+    let turbulence = inlet_turbulence_of(case, u);
     mesh.patches
         .iter()
         .map(|p| -> Box<dyn PatchCondition> {
@@ -89,7 +107,7 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
                             radius_m: inlet_radius,
                         },
                     },
-                    turbulence: [0.0, 0.0],
+                    turbulence,
                 }),
                 PatchKind::Outlet => match case.flow.outlet {
                     OutletKind::Pressure => Box::new(PressureOutlet { pressure_pa: 0.0 }),
@@ -107,6 +125,17 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
         .collect()
 }
 
+/// Inlet `[k, epsilon]` of `case` at bulk velocity `u` (m/s) from its intensity and length scale.
+pub fn inlet_turbulence_of(case: &Case, u: f64) -> [f64; 2] {
+    let c_mu = solver::turbulence::KEpsilonConstants::default().c_mu;
+    inlet_turbulence(
+        u,
+        case.flow.turbulence_intensity,
+        case.flow.turbulence_length_scale_m,
+        c_mu,
+    )
+}
+
 /// Builds the solver for `case` at velocity `v` (m/s); the bool is true when mirrored.
 pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)> {
     let mirrored = v < 0.0;
@@ -118,7 +147,10 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
     let mesh = Mesh::build(&outline, &case.mesh)?;
     quality::check(&mesh, &outline).map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
     let patches = patch_conditions(case, &mesh, v.abs());
-    let solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
+    let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
+    if case.flow.model == Model::KEpsilon {
+        solver.enable_k_epsilon(inlet_turbulence_of(case, v.abs()));
+    }
     Ok((solver, mirrored))
 }
 
@@ -137,6 +169,40 @@ pub fn solve(case: &Case, v: f64, observe: impl FnMut(&Residuals)) -> anyhow::Re
         solution,
         mirrored,
     })
+}
+
+/// First-cell y+ of every wall face: (faces, y+). With k-epsilon it is the wall function's
+/// `y* = C_mu^(1/4) k^(1/2) y / nu`; in laminar flow `y u_tau / nu` with `u_tau = sqrt(|tau_w| / rho)`.
+pub fn wall_yplus(s: &SimpleSolver, sol: &Solution) -> (Vec<usize>, Vec<f64>) {
+    if let Some(ke) = &s.turbulence {
+        return (ke.walls.iter().map(|w| w.face).collect(), ke.y_star());
+    }
+    let m = &s.mesh;
+    let g = &m.mesh;
+    let ni = m.n_internal();
+    let flow = &sol.flow;
+    let nu = s.fluid.nu();
+    let mut faces = Vec::new();
+    let mut yplus = Vec::new();
+    for (patch, cond) in g.patches.iter().zip(&s.boundaries.patches) {
+        if cond.wall_velocity().is_none() {
+            continue;
+        }
+        for f in patch.faces() {
+            let (o, b, n) = (g.owner[f], f - ni, g.face_normal[f]);
+            let du = [
+                flow.u[Z].internal[o] - flow.u[Z].boundary[b],
+                flow.u[R].internal[o] - flow.u[R].boundary[b],
+            ];
+            let dn = du[Z] * n[Z] + du[R] * n[R];
+            let du_t = (du[Z] - dn * n[Z]).hypot(du[R] - dn * n[R]);
+            let y = m.wall_distance[b];
+            let u_tau = (nu * du_t / y).sqrt();
+            faces.push(f);
+            yplus.push(y * u_tau / nu);
+        }
+    }
+    (faces, yplus)
 }
 
 fn summarise(
@@ -165,19 +231,43 @@ fn summarise(
         .last()
         .ok_or_else(|| anyhow::anyhow!("no iterations were run"))?;
     let q = quality::quality(&mesh.mesh);
+    let port_z = mesh
+        .mesh
+        .port_z
+        .ok_or_else(|| anyhow::anyhow!("the outline has no port body"))?;
+    let (z_mid, p0_mid) =
+        report::plane_total_pressure(mesh, flow, rho, 0.5 * (port_z[0] + port_z[1]))
+            .ok_or_else(|| anyhow::anyhow!("no axial face plane crosses the port body"))?;
+    let p0_in = total(PatchKind::Inlet).ok_or_else(missing)?;
+    let p0_out = total(PatchKind::Outlet).ok_or_else(missing)?;
+    // Reverse flow: the case's inlet-side loss is the mirrored solve's outlet-side loss.
+    let (dp_in, dp_out) = if v < 0.0 {
+        (p0_mid - p0_out, p0_in - p0_mid)
+    } else {
+        (p0_in - p0_mid, p0_mid - p0_out)
+    };
+    let (faces, yplus) = wall_yplus(s, sol);
+    let [yplus_min, yplus_max, yplus_mean] =
+        report::wall_statistics(mesh, &faces, &yplus, PatchKind::PortWall).unwrap_or([0.0; 3]);
+    let z_max = case.outline.z_max();
     let summary = Summary {
         name: case.name.clone(),
-        model: "laminar".to_string(),
+        model: case.flow.model.name().to_string(),
         cells: mesh.n_cells(),
         blocks: mesh.mesh.blocks,
         max_non_orthogonality_deg: q.max_non_orthogonality_deg,
         iterations: sol.history.len(),
         converged: sol.converged,
+        convergence: sol.convergence,
+        integral_variation: sol.integral_variation,
         velocity_m_s: v,
         port_velocity_m_s: case.port_velocity(v),
         reynolds_port: case.port_reynolds(v),
         dp_static_pa: sign * dp_static,
         dp_total_pa: sign * dp_total,
+        dp_inlet_pa: sign * dp_in,
+        dp_outlet_pa: sign * dp_out,
+        mid_plane_z_m: if v < 0.0 { z_max - z_mid } else { z_mid },
         force_z_n: sign * (fp + fv),
         force_pressure_z_n: sign * fp,
         force_viscous_z_n: sign * fv,
@@ -185,10 +275,16 @@ fn summarise(
         sleeve_force_z_n: sign * (sp + sv),
         mass_flow_kg_s: -sign * report::mass_flow(mesh, flow, PatchKind::Inlet),
         max_mass_imbalance: report::max_mass_imbalance(mesh, flow),
+        yplus_min,
+        yplus_max,
+        yplus_mean,
         final_residuals: last,
         wall_seconds: seconds,
     };
     let numbers = [
+        summary.dp_inlet_pa,
+        summary.dp_outlet_pa,
+        summary.yplus_mean,
         summary.dp_static_pa,
         summary.dp_total_pa,
         summary.force_z_n,

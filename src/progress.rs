@@ -27,10 +27,13 @@ impl Progress {
         if self.quiet {
             return;
         }
-        let line = format!(
+        let mut line = format!(
             "{} iter {:>5}  U_z {:9.3e}  U_r {:9.3e}  continuity {:9.3e}",
             self.label, r.iteration, r.u_z, r.u_r, r.continuity
         );
+        if r.k > 0.0 {
+            line.push_str(&format!("  k {:9.3e}  epsilon {:9.3e}", r.k, r.epsilon));
+        }
         let mut err = std::io::stderr();
         if self.terminal {
             let _ = write!(err, "\r{line}");

@@ -25,17 +25,31 @@ fn solve(tag: &str, text: &str) -> (i32, String, PathBuf) {
     std::fs::write(&case, text).unwrap();
     let out = dir.join("out");
     let o = Command::new(BIN)
-        .args(["solve", case.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()])
+        .args([
+            "solve",
+            case.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out)
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        out,
+    )
 }
 
 fn expect_bad_input(tag: &str, text: &str, needle: &str) {
     let (code, err, out) = solve(tag, text);
     assert_eq!(code, 2, "{tag}: exit {code}, stderr: {err}");
     assert!(err.contains(needle), "{tag}: {err:?} lacks {needle:?}");
-    assert_eq!(err.lines().filter(|l| l.starts_with("error")).count(), 1, "{tag}: {err}");
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error")).count(),
+        1,
+        "{tag}: {err}"
+    );
     assert!(!err.contains("panicked"), "{tag}: {err}");
     assert!(!out.exists(), "{tag}: output written for bad input");
 }
@@ -45,18 +59,70 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
     let sudden = seed("seed-sudden.toml");
     let conical = seed("seed-conical.toml");
     let cases = [
-        ("missing", sudden.replace("port_diameter = 0.022", ""), "geometry.port_diameter = (missing)"),
-        ("negative", sudden.replace("port_length = 0.205", "port_length = -0.205"), "geometry.port_length = -0.205: must be"),
-        ("zero", sudden.replace("upstream_length = 0.0027", "upstream_length = 0.0"), "geometry.upstream_length = 0: must be"),
-        ("port>=reservoir", sudden.replace("port_diameter = 0.022", "port_diameter = 0.16"), "geometry.port_diameter = 0.16: must be < geometry.reservoir_diameter"),
-        ("angle", conical.replacen("cone_half_angle_deg = 30.0", "cone_half_angle_deg = 90.0", 1), "geometry.inlet.cone_half_angle_deg = 90: must lie in (0, 90)"),
-        ("angle0", conical.replacen("cone_half_angle_deg = 30.0", "cone_half_angle_deg = 0.0", 1), "geometry.inlet.cone_half_angle_deg = 0: must lie in (0, 90)"),
-        ("cones", conical.replace("port_length = 0.205", "port_length = 0.05"), "geometry.port_length = 0.05: must be >= the cone lengths"),
-        ("zero-cells", format!("{sudden}\n[mesh]\nradial_cells = 0\n"), "mesh.radial_cells = 0: must be >= 2"),
-        ("unknown-key", sudden.replace("[flow]", "[flow]\nvelocty = 1.0"), "unknown field `velocty`"),
-        ("zero-velocity", sudden.replace("velocity = 0.0002 ", "velocity = 0.0 "), "flow.velocity = 0: must be a finite, non-zero velocity"),
-        ("model", sudden.replace("model = \"laminar\"", "model = \"spalart\""), "flow.model = \"spalart\""),
-        ("relax", format!("{sudden}\n[solver]\nrelax_u = 1.5\n"), "solver.relax_u = 1.5: must lie in (0, 1]"),
+        (
+            "missing",
+            sudden.replace("port_diameter = 0.022", ""),
+            "geometry.port_diameter = (missing)",
+        ),
+        (
+            "negative",
+            sudden.replace("port_length = 0.205", "port_length = -0.205"),
+            "geometry.port_length = -0.205: must be",
+        ),
+        (
+            "zero",
+            sudden.replace("upstream_length = 0.0027", "upstream_length = 0.0"),
+            "geometry.upstream_length = 0: must be",
+        ),
+        (
+            "port>=reservoir",
+            sudden.replace("port_diameter = 0.022", "port_diameter = 0.16"),
+            "geometry.port_diameter = 0.16: must be < geometry.reservoir_diameter",
+        ),
+        (
+            "angle",
+            conical.replacen(
+                "cone_half_angle_deg = 30.0",
+                "cone_half_angle_deg = 90.0",
+                1,
+            ),
+            "geometry.inlet.cone_half_angle_deg = 90: must lie in (0, 90)",
+        ),
+        (
+            "angle0",
+            conical.replacen("cone_half_angle_deg = 30.0", "cone_half_angle_deg = 0.0", 1),
+            "geometry.inlet.cone_half_angle_deg = 0: must lie in (0, 90)",
+        ),
+        (
+            "cones",
+            conical.replace("port_length = 0.205", "port_length = 0.05"),
+            "geometry.port_length = 0.05: must be >= the cone lengths",
+        ),
+        (
+            "zero-cells",
+            format!("{sudden}\n[mesh]\nradial_cells = 0\n"),
+            "mesh.radial_cells = 0: must be >= 2",
+        ),
+        (
+            "unknown-key",
+            sudden.replace("[flow]", "[flow]\nvelocty = 1.0"),
+            "unknown field `velocty`",
+        ),
+        (
+            "zero-velocity",
+            sudden.replace("velocity = 0.0002 ", "velocity = 0.0 "),
+            "flow.velocity = 0: must be a finite, non-zero velocity",
+        ),
+        (
+            "model",
+            sudden.replace("model = \"laminar\"", "model = \"spalart\""),
+            "flow.model = \"spalart\"",
+        ),
+        (
+            "relax",
+            format!("{sudden}\n[solver]\nrelax_u = 1.5\n"),
+            "solver.relax_u = 1.5: must lie in (0, 1]",
+        ),
     ];
     for (tag, text, needle) in &cases {
         expect_bad_input(tag, text, needle);
@@ -73,12 +139,19 @@ fn self_intersecting_profile_exits_2() {
         &profile[..start],
         &profile[end..]
     );
-    expect_bad_input("self-intersecting", &text, "geometry.wall: self-intersecting");
+    expect_bad_input(
+        "self-intersecting",
+        &text,
+        "geometry.wall: self-intersecting",
+    );
 }
 
 #[test]
 fn unreadable_case_file_exits_2() {
-    let o = Command::new(BIN).args(["solve", "/nonexistent/case.toml", "--quiet"]).output().unwrap();
+    let o = Command::new(BIN)
+        .args(["solve", "/nonexistent/case.toml", "--quiet"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("CASE = /nonexistent/case.toml"));
 }
@@ -90,7 +163,10 @@ fn diverging_solve_stops_naming_iteration_and_equation() {
         + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n";
     let (code, err, out) = solve("diverge", &text);
     assert_eq!(code, 3, "{err}");
-    assert!(err.contains("diverged at iteration") && err.contains("equation"), "{err}");
+    assert!(
+        err.contains("diverged at iteration") && err.contains("equation"),
+        "{err}"
+    );
     assert!(!out.join("summary.json").exists() && !out.join("fields.vtu").exists());
 }
 
@@ -101,8 +177,16 @@ fn laminar_port_solve_writes_summary_and_fields() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in [
-        "name", "cells", "iterations", "converged", "velocity_m_s", "dp_static_pa", "dp_total_pa",
-        "force_z_n", "damping_n_s_m", "wall_seconds",
+        "name",
+        "cells",
+        "iterations",
+        "converged",
+        "velocity_m_s",
+        "dp_static_pa",
+        "dp_total_pa",
+        "force_z_n",
+        "damping_n_s_m",
+        "wall_seconds",
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }

@@ -17,11 +17,17 @@ fn laminar_sudden_port_converges_and_closes_the_momentum_balance() {
     assert!(s.summary.dp_total_pa > 0.0 && s.summary.force_z_n > 0.0);
     assert!(s.summary.max_mass_imbalance < 1e-8);
     let (m, f) = (&s.solver.mesh, &s.solution.flow);
-    let planes = report::plane_pressure_force_z(m, f, PatchKind::Inlet) + report::plane_pressure_force_z(m, f, PatchKind::Outlet);
-    let momentum = report::momentum_flux_z(m, f, PatchKind::Inlet) + report::momentum_flux_z(m, f, PatchKind::Outlet);
+    let planes = report::plane_pressure_force_z(m, f, PatchKind::Inlet)
+        + report::plane_pressure_force_z(m, f, PatchKind::Outlet);
+    let momentum = report::momentum_flux_z(m, f, PatchKind::Inlet)
+        + report::momentum_flux_z(m, f, PatchKind::Outlet);
     let walls = s.summary.force_z_n + s.summary.sleeve_force_z_n;
     // Viscous normal stresses on the two planes are left out: they are O(mu U / L) small.
-    assert!(rel(walls, planes - momentum).abs() < 0.01, "walls {walls} N, planes - momentum {} N", planes - momentum);
+    assert!(
+        rel(walls, planes - momentum).abs() < 0.01,
+        "walls {walls} N, planes - momentum {} N",
+        planes - momentum
+    );
 }
 
 #[test]

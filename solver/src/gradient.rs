@@ -41,7 +41,10 @@ mod tests {
     use geometry::{Mesh, MeshControls, Outline, PortEnd};
 
     fn port_mesh() -> FvMesh {
-        let cone = PortEnd::Cone { half_angle_deg: 30.0, mouth_diameter_m: 0.066 };
+        let cone = PortEnd::Cone {
+            half_angle_deg: 30.0,
+            mouth_diameter_m: 0.066,
+        };
         let o = Outline::port(0.16, 0.022, 0.1, 0.003, 0.003, cone, PortEnd::Sudden).unwrap();
         FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap())
     }
@@ -63,7 +66,10 @@ mod tests {
         let g = green_gauss(&mesh, &field(&mesh, |_| 1.0e5));
         for (c, v) in g.iter().enumerate() {
             let scale = 1.0e5 * mesh.mesh.cell_area[c] / mesh.mesh.cell_volume[c];
-            assert!(v[Z].abs() < 1e-10 * scale && v[R].abs() < 1e-10 * scale, "cell {c}: {v:?}");
+            assert!(
+                v[Z].abs() < 1e-10 * scale && v[R].abs() < 1e-10 * scale,
+                "cell {c}: {v:?}"
+            );
         }
     }
 
@@ -75,7 +81,10 @@ mod tests {
         let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
         let g = green_gauss(&mesh, &field(&mesh, |x| 3.0 * x[Z] - 7.0 * x[R] + 2.0));
         for v in &g {
-            assert!((v[Z] - 3.0).abs() < 1e-8 && (v[R] + 7.0).abs() < 1e-8, "{v:?}");
+            assert!(
+                (v[Z] - 3.0).abs() < 1e-8 && (v[R] + 7.0).abs() < 1e-8,
+                "{v:?}"
+            );
         }
     }
 }

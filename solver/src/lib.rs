@@ -28,11 +28,13 @@ pub mod gradient;
 pub mod linear;
 pub mod matrix;
 pub mod momentum;
+pub mod monitor;
 pub mod pressure;
 pub mod report;
 pub mod settings;
 pub mod simple;
 pub mod terms;
+pub mod turbulence;
 
 pub use error::SolverError;
 pub use settings::{ConvectionScheme, Fluid, PressureCoupling, SolverSettings};

@@ -90,7 +90,10 @@ pub fn max_mass_imbalance(mesh: &FvMesh, flow: &Flow) -> f64 {
 pub fn momentum_flux_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f64 {
     let ni = mesh.n_internal();
     mesh.mesh.patch(kind).map_or(0.0, |p| {
-        2.0 * PI * p.faces().map(|f| flow.phi[f] * flow.u[Z].boundary[f - ni]).sum::<f64>()
+        2.0 * PI
+            * p.faces()
+                .map(|f| flow.phi[f] * flow.u[Z].boundary[f - ni])
+                .sum::<f64>()
     })
 }
 
@@ -99,6 +102,53 @@ pub fn plane_pressure_force_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f6
     let ni = mesh.n_internal();
     let g = &mesh.mesh;
     g.patch(kind).map_or(0.0, |p| {
-        -2.0 * PI * p.faces().map(|f| flow.p.boundary[f - ni] * g.face_area_vector[f][Z]).sum::<f64>()
+        -2.0 * PI
+            * p.faces()
+                .map(|f| flow.p.boundary[f - ni] * g.face_area_vector[f][Z])
+                .sum::<f64>()
     })
+}
+
+/// Mass-flow-weighted total pressure on the internal face plane `z = const` nearest `z_m`, Pa,
+/// with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
+pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let axial = |f: usize| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12;
+    let z_plane = (0..ni)
+        .filter(|&f| axial(f))
+        .map(|f| g.face_centre[f][Z])
+        .min_by(|a, b| (a - z_m).abs().total_cmp(&(b - z_m).abs()))?;
+    let (mut pm, mut m) = (0.0, 0.0);
+    for f in (0..ni).filter(|&f| axial(f) && g.face_centre[f][Z] == z_plane) {
+        let (o, n) = (g.owner[f], g.neighbour[f]);
+        let uz = mesh.interpolate(f, flow.u[Z].internal[o], flow.u[Z].internal[n]);
+        let ur = mesh.interpolate(f, flow.u[R].internal[o], flow.u[R].internal[n]);
+        let p = mesh.interpolate(f, flow.p.internal[o], flow.p.internal[n]);
+        let w = flow.phi[f].abs();
+        pm += (p + 0.5 * rho * (uz * uz + ur * ur)) * w;
+        m += w;
+    }
+    (m > 0.0).then(|| (z_plane, pm / m))
+}
+
+/// Area-weighted statistics of a wall-face quantity over the faces of `kind`: (min, max, mean).
+pub fn wall_statistics(
+    mesh: &FvMesh,
+    faces: &[usize],
+    values: &[f64],
+    kind: PatchKind,
+) -> Option<[f64; 3]> {
+    let patch = mesh.mesh.patch(kind)?;
+    let (mut lo, mut hi, mut sum, mut area) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
+    for (&f, &v) in faces.iter().zip(values) {
+        if patch.faces().contains(&f) {
+            let a = mesh.mesh.face_area[f];
+            lo = lo.min(v);
+            hi = hi.max(v);
+            sum += v * a;
+            area += a;
+        }
+    }
+    (area > 0.0).then(|| [lo, hi, sum / area])
 }

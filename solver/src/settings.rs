@@ -26,6 +26,14 @@ pub enum ConvectionScheme {
     Upwind,
     /// Second-order linear upwind: `phi_f = phi_U + grad(phi)_U . (x_f - x_U)`.
     LinearUpwind,
+    /// Linear upwind with the Barth-Jespersen cell limiter on the gradient (OpenFOAM's
+    /// `linearUpwind` with `cellLimited Gauss linear 1`): no new extrema, second order where smooth.
+    LimitedLinearUpwind,
+    /// TVD van Leer on unstructured meshes (Darwish & Moukalled 2003): `phi_f = phi_U +
+    /// 1/2 Psi(r) (phi_D - phi_U)`, `r = 2 grad(phi)_U . d / (phi_D - phi_U) - 1`,
+    /// `Psi = (r + |r|) / (1 + |r|)`: bounded, second order where smooth, and smooth enough in r not
+    /// to stall SIMPLE the way a cell limiter can.
+    VanLeer,
     /// Second-order central differencing (unbounded at high cell Peclet number).
     Central,
 }
@@ -62,6 +70,14 @@ pub struct SolverSettings {
     pub turbulence_convection: ConvectionScheme,
     /// A residual above this (or non-finite) stops the solve as diverged.
     pub divergence_limit: f64,
+    /// Momentum and turbulence residuals below which a continuity plateau may end the solve, if the
+    /// integrals have settled (4 orders below the cold start).
+    pub plateau_tolerance: f64,
+    /// Relative variation of dp_total and port force over `settle_window` iterations that counts
+    /// as settled.
+    pub integral_tolerance: f64,
+    /// Iterations over which the integrals must have settled.
+    pub settle_window: usize,
 }
 
 impl Default for SolverSettings {
@@ -73,9 +89,12 @@ impl Default for SolverSettings {
             relax_p: 0.3,
             relax_turbulence: 0.7,
             coupling: PressureCoupling::Simplec,
-            convection: ConvectionScheme::LinearUpwind,
+            convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,
             divergence_limit: 1e3,
+            plateau_tolerance: 1e-4,
+            integral_tolerance: 1e-3,
+            settle_window: 300,
         }
     }
 }

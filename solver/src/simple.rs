@@ -13,8 +13,10 @@ use crate::gradient::green_gauss;
 use crate::linear::{BiCgStab, DirectSolver, Factorisation, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::momentum::{self, MomentumInputs};
+use crate::monitor::{Convergence, IntegralMonitor};
 use crate::pressure::{self, RhieChowInputs};
 use crate::settings::{Fluid, PressureCoupling, SolverSettings};
+use crate::turbulence::KEpsilon;
 use geometry::{PatchKind, R, Z};
 
 /// The flow state: velocity, pressure and face mass fluxes.
@@ -39,12 +41,20 @@ pub struct Residuals {
     pub u_r: f64,
     /// Continuity: sum of cell mass imbalances of the predicted fluxes over the inlet mass flux.
     pub continuity: f64,
+    /// Turbulence kinetic energy (0 for laminar flow).
+    pub k: f64,
+    /// Dissipation rate (0 for laminar flow).
+    pub epsilon: f64,
 }
 
 impl Residuals {
     /// The largest residual.
     pub fn max(&self) -> f64 {
-        self.u_z.max(self.u_r).max(self.continuity)
+        self.u_z
+            .max(self.u_r)
+            .max(self.continuity)
+            .max(self.k)
+            .max(self.epsilon)
     }
 }
 
@@ -55,8 +65,12 @@ pub struct Solution {
     pub flow: Flow,
     /// Residuals of every iteration.
     pub history: Vec<Residuals>,
-    /// True when the tolerance was reached.
+    /// True when the solve converged (by residuals or by settled integrals).
     pub converged: bool,
+    /// How the solve ended.
+    pub convergence: Convergence,
+    /// Relative variation of dp_total and port force over the last settling window, if measured.
+    pub integral_variation: Option<f64>,
 }
 
 /// A SIMPLE(C) solver bound to one mesh, fluid, boundary set and settings.
@@ -81,6 +95,8 @@ pub struct SimpleSolver {
     correction_matrix: FvMatrix,
     inlet_flux: f64,
     previous: Option<(Vec<f64>, Vec<f64>)>,
+    /// The k-epsilon model, when the flow is turbulent.
+    pub turbulence: Option<KEpsilon>,
 }
 
 impl SimpleSolver {
@@ -128,6 +144,7 @@ impl SimpleSolver {
             correction_matrix,
             inlet_flux: 0.0,
             previous: None,
+            turbulence: None,
             mesh,
         };
         let flow = solver.initial_flow(0.0);
@@ -135,10 +152,13 @@ impl SimpleSolver {
         Ok(solver)
     }
 
-    /// Effective dynamic viscosity per cell and face, Pa s (a turbulence model overrides these).
-    pub fn set_viscosity(&mut self, mu_cell: Vec<f64>, mu_face: Vec<f64>) {
-        self.mu_cell = mu_cell;
-        self.mu_face = mu_face;
+    /// Switches on the k-epsilon model, starting from uniform `[k, epsilon]` (m^2/s^2, m^2/s^3).
+    pub fn enable_k_epsilon(&mut self, initial: [f64; 2]) {
+        let ke = KEpsilon::new(&self.mesh, &self.boundaries, &self.fluid, initial);
+        let (cell, face) = ke.effective_viscosity(&self.mesh, &self.fluid);
+        self.mu_cell = cell;
+        self.mu_face = face;
+        self.turbulence = Some(ke);
     }
 
     /// The effective viscosity per face, Pa s.
@@ -209,7 +229,9 @@ impl SimpleSolver {
         for c in [Z, R] {
             let m = &self.matrices[c];
             let controls = KrylovControls::default();
-            let rep = self.momentum_solver.solve(m, &mut flow.u[c].internal, &controls);
+            let rep = self
+                .momentum_solver
+                .solve(m, &mut flow.u[c].internal, &controls);
             if !rep.final_residual.is_finite() {
                 return Err(SolverError::Diverged {
                     iteration,
@@ -306,6 +328,23 @@ impl SimpleSolver {
         flow.phi = phi;
         let interp = pressure::interpolated_flux(mesh, rho, &flow.u);
         self.previous = Some((flow.phi.clone(), interp));
+        let mut turbulence_residuals = [0.0; 2];
+        if let Some(ke) = self.turbulence.as_mut() {
+            turbulence_residuals = ke.correct(
+                mesh,
+                &self.fluid,
+                &flow.u,
+                &flow.phi,
+                s.turbulence_convection,
+                s.relax_turbulence,
+                iteration,
+            )?;
+            let (cell, face) = ke.effective_viscosity(mesh, &self.fluid);
+            self.mu_cell = cell;
+            self.mu_face = face;
+            check(iteration, "k", turbulence_residuals[0], &s)?;
+            check(iteration, "epsilon", turbulence_residuals[1], &s)?;
+        }
         if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
             return Err(SolverError::Diverged {
                 iteration,
@@ -318,6 +357,8 @@ impl SimpleSolver {
             u_z: res[Z],
             u_r: res[R],
             continuity,
+            k: turbulence_residuals[0],
+            epsilon: turbulence_residuals[1],
         })
     }
 
@@ -328,17 +369,33 @@ impl SimpleSolver {
         mut observe: impl FnMut(&Residuals),
     ) -> Result<Solution, SolverError> {
         let mut history = Vec::new();
-        let mut converged = false;
+        let mut convergence = Convergence::NotConverged;
+        let s = self.settings;
+        let mut monitor = IntegralMonitor::new(10, s.settle_window, s.integral_tolerance);
         self.previous = None;
-        for it in 1..=self.settings.max_iterations {
+        for it in 1..=s.max_iterations {
             let r = self.iterate(&mut flow, it)?;
             observe(&r);
             history.push(r);
-            if r.max() < self.settings.tolerance {
-                converged = true;
+            if r.max() < s.tolerance {
+                convergence = Convergence::Residuals;
                 break;
             }
+            if monitor.due(it) {
+                let rho = self.fluid.density_kg_m3;
+                monitor.push(
+                    it,
+                    IntegralMonitor::integrals(&self.mesh, &flow, rho, &self.mu_face),
+                );
+                let others = r.u_z.max(r.u_r).max(r.k).max(r.epsilon);
+                if others < s.plateau_tolerance && monitor.settled() {
+                    convergence = Convergence::Integrals;
+                    break;
+                }
+            }
         }
+        let converged = convergence != Convergence::NotConverged;
+        let integral_variation = monitor.variation();
         if let Some(r) = self.reference_cell {
             let p_ref = flow.p.internal[r];
             flow.p.internal.iter_mut().for_each(|p| *p -= p_ref);
@@ -348,6 +405,8 @@ impl SimpleSolver {
             flow,
             history,
             converged,
+            convergence,
+            integral_variation,
         })
     }
 }

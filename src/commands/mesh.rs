@@ -10,7 +10,8 @@ use std::path::Path;
 pub fn run(case: &Path, out: &Path) -> anyhow::Result<()> {
     let case = read_case(case)?;
     let mesh = Mesh::build(&case.outline, &case.mesh)?;
-    let q = quality::check(&mesh, &case.outline).map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
+    let q = quality::check(&mesh, &case.outline)
+        .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
     println!(
         "{}: {} cells in {} blocks, {} faces; max non-orthogonality {:.1} deg, max aspect ratio {:.1}, \
          closure error {:.1e}, min volume {:.3e} m^3/rad",
@@ -31,7 +32,11 @@ pub fn run(case: &Path, out: &Path) -> anyhow::Result<()> {
         &path,
         &mesh.points,
         &mesh.cells,
-        &[CellField { name: "volume_m3_per_rad", components: 1, values: &mesh.cell_volume }],
+        &[CellField {
+            name: "volume_m3_per_rad",
+            components: 1,
+            values: &mesh.cell_volume,
+        }],
     )?;
     println!("wrote {}", path.display());
     Ok(())

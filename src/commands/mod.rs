@@ -3,6 +3,7 @@
 pub mod mesh;
 pub mod run;
 pub mod solve;
+pub mod sweep;
 
 use crate::case::CaseError;
 use geometry::GeometryError;

@@ -1,8 +1,9 @@
 //! `portdamp solve CASE [--velocity V] [--out DIR]`.
 
+use crate::case::Model;
 use crate::case::{Case, CaseError};
 use crate::output;
-use crate::pipeline::{self, Solved};
+use crate::pipeline::{self, Solved, Summary};
 use crate::progress::Progress;
 use anyhow::Context;
 use std::path::Path;
@@ -57,10 +58,29 @@ pub fn solve_case(
     Ok(solved)
 }
 
+/// A warning with the mesh change that brings the port-wall y+ into 30-100 (k-epsilon only).
+///
+/// The first-cell height scales about as 1 / `mesh.radial_cells` at fixed grading, and y+ with it.
+pub fn yplus_advice(case: &Case, s: &Summary) -> Option<String> {
+    if case.flow.model != Model::KEpsilon || (30.0..=100.0).contains(&s.yplus_mean) {
+        return None;
+    }
+    let n = case.mesh.radial_cells as f64;
+    let suggested = (n * s.yplus_mean / 50.0).round().max(2.0);
+    Some(format!(
+        "port-wall first-cell y+ is {:.1} (mean; min {:.2}, max {:.1}), outside the wall-function range 30-100; \
+         set mesh.radial_cells = {suggested} (now {n}) or change mesh.wall_grading (now {}) to move the mean towards 50",
+        s.yplus_mean, s.yplus_min, s.yplus_max, case.mesh.wall_grading
+    ))
+}
+
 /// The `solve` subcommand.
 pub fn run(case: &Path, velocity: Option<f64>, out: &Path, quiet: bool) -> anyhow::Result<()> {
     let case = read_case(case)?;
     let solved = solve_case(&case, velocity, out, quiet)?;
+    if let Some(advice) = yplus_advice(&case, &solved.summary) {
+        eprintln!("warning: {advice}");
+    }
     if !solved.summary.converged {
         eprintln!(
             "warning: {} did not reach solver.tolerance = {:e} in {} iterations; results written but unconverged",

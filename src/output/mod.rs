@@ -1,6 +1,8 @@
 //! Files: JSON summaries, VTU fields and collections. Every file is written atomically
 //! (a temporary file in the same directory, then a rename), so a reader never sees half a file.
 
+pub mod plots;
+pub mod table;
 pub mod vtu;
 
 use crate::pipeline::Solved;
@@ -31,7 +33,8 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<
 
 /// Writes the cell fields of a solve to `path` (.vtu), in the case's own z direction.
 ///
-/// Fields: `U` (m/s, VTK components (x, y, z) = (u_r, 0, u_z)), `p` (Pa), `p_total` (Pa).
+/// Fields: `U` (m/s, VTK components (x, y, z) = (u_r, 0, u_z)), `p` (Pa), `p_total` (Pa) and,
+/// with k-epsilon, `k` (m^2/s^2), `epsilon` (m^2/s^3), `nu_t` (m^2/s).
 pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow::Result<()> {
     let mesh = &solved.solver.mesh.mesh;
     let flow = &solved.solution.flow;

@@ -24,7 +24,11 @@ pub struct KrylovControls {
 
 impl Default for KrylovControls {
     fn default() -> Self {
-        KrylovControls { tolerance: 1e-14, relative_tolerance: 1e-3, max_iterations: 500 }
+        KrylovControls {
+            tolerance: 1e-14,
+            relative_tolerance: 1e-3,
+            max_iterations: 500,
+        }
     }
 }
 
@@ -121,7 +125,11 @@ impl BiCgStab {
         }
         let residual = |r: &[f64]| r.iter().map(|v| v.abs()).sum::<f64>() / norm;
         let initial = residual(r);
-        let mut report = KrylovReport { iterations: 0, initial_residual: initial, final_residual: initial };
+        let mut report = KrylovReport {
+            iterations: 0,
+            initial_residual: initial,
+            final_residual: initial,
+        };
         let target = c.tolerance.max(c.relative_tolerance * initial);
         if initial <= target {
             self.work = w;
@@ -183,7 +191,16 @@ mod tests {
 
     #[test]
     fn bicgstab_matches_the_direct_solve_of_a_convection_diffusion_matrix() {
-        let o = Outline::port(0.1, 0.02, 0.05, 0.003, 0.003, PortEnd::Sudden, PortEnd::Sudden).unwrap();
+        let o = Outline::port(
+            0.1,
+            0.02,
+            0.05,
+            0.003,
+            0.003,
+            PortEnd::Sudden,
+            PortEnd::Sudden,
+        )
+        .unwrap();
         let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
         let mut m = FvMatrix::zeros(&mesh);
         // A non-symmetric M-matrix: diffusion plus upwind convection with a varying flux.
@@ -201,12 +218,21 @@ mod tests {
             m.source[c] = ((c * 37) % 11) as f64 - 5.0;
         }
         let mut exact = vec![0.0; mesh.n_cells()];
-        DirectSolver::new(&mesh, Factorisation::Lu).solve(&m, &mut exact).unwrap();
+        DirectSolver::new(&mesh, Factorisation::Lu)
+            .solve(&m, &mut exact)
+            .unwrap();
         let mut x = vec![0.0; mesh.n_cells()];
-        let controls = KrylovControls { tolerance: 1e-13, relative_tolerance: 0.0, max_iterations: 2000 };
+        let controls = KrylovControls {
+            tolerance: 1e-13,
+            relative_tolerance: 0.0,
+            max_iterations: 2000,
+        };
         let rep = BiCgStab::new(&mesh).solve(&m, &mut x, &controls);
         let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let err = x.iter().zip(&exact).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        let err = x
+            .iter()
+            .zip(&exact)
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
         assert!(err < 1e-8 * scale, "error {err} after {rep:?}");
     }
 }

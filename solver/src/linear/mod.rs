@@ -13,3 +13,8 @@ pub mod krylov;
 
 pub use direct::{DirectSolver, Factorisation, SparsePattern};
 pub use krylov::{BiCgStab, KrylovControls};
+
+/// Makes the sparse factorisations single-threaded (for callers that run solves in parallel).
+pub fn use_single_thread() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}

@@ -21,6 +21,10 @@ pub fn convection(
 ) {
     let g = &mesh.mesh;
     let ni = mesh.n_internal();
+    let limiter = match scheme {
+        ConvectionScheme::LimitedLinearUpwind => barth_jespersen(mesh, psi, grad),
+        _ => Vec::new(),
+    };
     for f in 0..ni {
         let (p, n) = (g.owner[f], g.neighbour[f]);
         let flux = phi[f];
@@ -36,6 +40,24 @@ pub fn convection(
                 let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
                 psi_ud + grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R])
             }
+            ConvectionScheme::LimitedLinearUpwind => {
+                let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
+                let delta = grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R]);
+                psi_ud + limiter[upwind] * delta
+            }
+            ConvectionScheme::VanLeer => {
+                let downwind = if flux >= 0.0 { n } else { p };
+                let jump = psi.internal[downwind] - psi_ud;
+                if jump.abs() <= 1e-300 {
+                    psi_ud
+                } else {
+                    let (xd, xu) = (g.cell_centre[downwind], g.cell_centre[upwind]);
+                    let slope =
+                        grad[upwind][Z] * (xd[Z] - xu[Z]) + grad[upwind][R] * (xd[R] - xu[R]);
+                    let r = 2.0 * slope / jump - 1.0;
+                    psi_ud + 0.5 * (r + r.abs()) / (1.0 + r.abs()) * jump
+                }
+            }
             ConvectionScheme::Central => mesh.interpolate(f, psi.internal[p], psi.internal[n]),
         };
         let correction = flux * (psi_ho - psi_ud);
@@ -48,4 +70,50 @@ pub fn convection(
         m.diag[p] += phi[f] * vic;
         m.source[p] -= phi[f] * vbc;
     }
+}
+
+/// Barth-Jespersen limiter per cell: the largest factor in [0, 1] for which the linear
+/// reconstruction `psi_P + l grad(psi)_P . (x_f - x_P)` on every face of P stays within the range
+/// of P and its face neighbours (boundary face values included).
+pub fn barth_jespersen(mesh: &FvMesh, psi: &Field, grad: &[[f64; 2]]) -> Vec<f64> {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let n = g.n_cells();
+    let mut lo = psi.internal.clone();
+    let mut hi = psi.internal.clone();
+    for f in 0..g.n_faces() {
+        let o = g.owner[f];
+        let other = if f < ni {
+            psi.internal[g.neighbour[f]]
+        } else {
+            psi.boundary[f - ni]
+        };
+        lo[o] = lo[o].min(other);
+        hi[o] = hi[o].max(other);
+        if f < ni {
+            let nb = g.neighbour[f];
+            lo[nb] = lo[nb].min(psi.internal[o]);
+            hi[nb] = hi[nb].max(psi.internal[o]);
+        }
+    }
+    let mut limiter = vec![1.0f64; n];
+    let mut limit = |c: usize, xf: [f64; 2]| {
+        let xc = g.cell_centre[c];
+        let delta = grad[c][Z] * (xf[Z] - xc[Z]) + grad[c][R] * (xf[R] - xc[R]);
+        let room = if delta > 0.0 {
+            hi[c] - psi.internal[c]
+        } else {
+            lo[c] - psi.internal[c]
+        };
+        if delta.abs() > 1e-300 {
+            limiter[c] = limiter[c].min((room / delta).clamp(0.0, 1.0));
+        }
+    };
+    for f in 0..g.n_faces() {
+        limit(g.owner[f], g.face_centre[f]);
+        if f < ni {
+            limit(g.neighbour[f], g.face_centre[f]);
+        }
+    }
+    limiter
 }

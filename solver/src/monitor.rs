@@ -1,0 +1,93 @@
+//! Convergence of the integrals a user reads: the total-pressure drop and the port-wall force.
+//!
+//! Flows past sharp edges can hold the continuity residual on a plateau (a small local limit
+//! cycle at a lip) while everything a user reads has stopped changing. The monitor samples both
+//! integrals every `every` iterations and calls them *settled* when, over the last `window`
+//! iterations, each varied by less than `tolerance` of its magnitude.
+
+use crate::fvmesh::FvMesh;
+use crate::report;
+use crate::simple::Flow;
+use geometry::PatchKind;
+use serde::Serialize;
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Convergence {
+    /// Every normalised residual fell below the tolerance.
+    Residuals,
+    /// Momentum and turbulence residuals fell below `plateau_tolerance` and the integrals settled,
+    /// with the continuity residual held on a plateau.
+    Integrals,
+    /// The iteration limit was reached first.
+    NotConverged,
+}
+
+/// Samples of (dp_total in Pa, port force in N) and the settling test.
+#[derive(Debug, Clone)]
+pub struct IntegralMonitor {
+    every: usize,
+    window: usize,
+    tolerance: f64,
+    samples: Vec<(usize, [f64; 2])>,
+}
+
+impl IntegralMonitor {
+    /// A monitor sampling every `every` iterations, settled over `window` iterations to `tolerance`.
+    pub fn new(every: usize, window: usize, tolerance: f64) -> IntegralMonitor {
+        IntegralMonitor {
+            every: every.max(1),
+            window,
+            tolerance,
+            samples: Vec::new(),
+        }
+    }
+
+    /// The two integrals of `flow`: mass-weighted total-pressure drop (Pa) and axial port-wall force (N).
+    pub fn integrals(mesh: &FvMesh, flow: &Flow, rho: f64, mu_face: &[f64]) -> [f64; 2] {
+        let p0 = |k| report::mass_weighted_total_pressure(mesh, flow, rho, k).unwrap_or(0.0);
+        let (fp, fv) = report::wall_force_z(mesh, flow, mu_face, PatchKind::PortWall);
+        [p0(PatchKind::Inlet) - p0(PatchKind::Outlet), fp + fv]
+    }
+
+    /// True when iteration `it` is a sampling iteration.
+    pub fn due(&self, it: usize) -> bool {
+        it.is_multiple_of(self.every)
+    }
+
+    /// Records the integrals at iteration `it`.
+    pub fn push(&mut self, it: usize, values: [f64; 2]) {
+        self.samples.push((it, values));
+    }
+
+    /// Largest relative variation of either integral over the last window, if the window is full.
+    pub fn variation(&self) -> Option<f64> {
+        let last = self.samples.last()?.0;
+        if last < self.window || self.samples.first()?.0 > last - self.window {
+            return None;
+        }
+        let recent: Vec<[f64; 2]> = self
+            .samples
+            .iter()
+            .filter(|s| s.0 + self.window >= last)
+            .map(|s| s.1)
+            .collect();
+        let mut worst = 0.0f64;
+        for q in 0..2 {
+            let (lo, hi) = recent
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+                    (a.0.min(v[q]), a.1.max(v[q]))
+                });
+            let scale = recent.last().map_or(0.0, |v| v[q].abs()).max(1e-300);
+            worst = worst.max((hi - lo) / scale);
+        }
+        Some(worst)
+    }
+
+    /// True when both integrals varied by less than the tolerance over the last window.
+    pub fn settled(&self) -> bool {
+        self.variation().is_some_and(|v| v < self.tolerance)
+    }
+}

@@ -1,0 +1,338 @@
+//! The standard k-epsilon model (Launder & Spalding 1974) in axisymmetric form.
+//!
+//! ```text
+//! div(phi, k)   - laplacian(mu + mu_t/sigma_k,   k)   == G - rho epsilon
+//! div(phi, eps) - laplacian(mu + mu_t/sigma_eps, eps) == C1 G eps/k - C2 rho eps^2/k
+//! mu_t = rho C_mu k^2 / eps
+//! G = mu_t [ 2 (du_z/dz)^2 + 2 (du_r/dr)^2 + 2 (u_r/r)^2 + (du_z/dr + du_r/dz)^2 ]
+//! ```
+//!
+//! The `2 (u_r / r)^2` term is the hoop strain of axisymmetric flow. Sinks are linearised into
+//! the diagonal (`rho eps/k` and `C2 rho eps/k`), production is explicit and non-negative, and
+//! convection is upwind by default, so both matrices are M-matrices with non-negative sources
+//! and k, epsilon stay positive; a floor guards against round-off. In wall-adjacent cells the
+//! wall functions replace G and fix epsilon (not just a face value), see [`super::wall_functions`].
+
+use super::wall_functions::{WallFace, WallFunction, WallValues};
+use crate::boundary::BoundarySet;
+use crate::error::SolverError;
+use crate::field::Field;
+use crate::fvmesh::FvMesh;
+use crate::gradient::green_gauss;
+use crate::linear::{BiCgStab, KrylovControls};
+use crate::matrix::FvMatrix;
+use crate::settings::{ConvectionScheme, Fluid};
+use crate::terms::{convection, diffusion, explicit_source, implicit_source};
+use geometry::{R, Z};
+
+/// Model coefficients (Launder & Spalding 1974).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KEpsilonConstants {
+    /// Eddy-viscosity coefficient.
+    pub c_mu: f64,
+    /// Production coefficient of epsilon.
+    pub c1: f64,
+    /// Destruction coefficient of epsilon.
+    pub c2: f64,
+    /// Turbulent Prandtl number of k.
+    pub sigma_k: f64,
+    /// Turbulent Prandtl number of epsilon.
+    pub sigma_eps: f64,
+}
+
+impl Default for KEpsilonConstants {
+    fn default() -> Self {
+        KEpsilonConstants {
+            c_mu: 0.09,
+            c1: 1.44,
+            c2: 1.92,
+            sigma_k: 1.0,
+            sigma_eps: 1.3,
+        }
+    }
+}
+
+/// State and workspace of the k-epsilon model on one mesh.
+#[derive(Debug)]
+pub struct KEpsilon {
+    /// Coefficients.
+    pub constants: KEpsilonConstants,
+    /// Log-law wall function.
+    pub wall: WallFunction,
+    /// Turbulence kinetic energy, m^2/s^2.
+    pub k: Field,
+    /// Dissipation rate, m^2/s^3.
+    pub epsilon: Field,
+    /// Turbulent (eddy) viscosity per cell, Pa s.
+    pub mu_t: Vec<f64>,
+    /// All wall faces (stationary and moving).
+    pub walls: Vec<WallFace>,
+    /// Wall-function values per entry of `walls`, from the last correction.
+    pub wall_values: Vec<WallValues>,
+    floors: [f64; 2],
+    solver: BiCgStab,
+    matrix: FvMatrix,
+}
+
+impl KEpsilon {
+    /// Sets up the model with uniform initial `[k, epsilon]`; walls are the patches that report a
+    /// wall velocity.
+    pub fn new(
+        mesh: &FvMesh,
+        boundaries: &BoundarySet,
+        fluid: &Fluid,
+        initial: [f64; 2],
+    ) -> KEpsilon {
+        let constants = KEpsilonConstants::default();
+        let k = Field::new(
+            mesh,
+            initial[0],
+            boundaries.face_conditions(mesh, |c, _| c.turbulence()[0]),
+        );
+        let epsilon = Field::new(
+            mesh,
+            initial[1],
+            boundaries.face_conditions(mesh, |c, _| c.turbulence()[1]),
+        );
+        let g = &mesh.mesh;
+        let ni = mesh.n_internal();
+        let mut walls = Vec::new();
+        for (patch, cond) in g.patches.iter().zip(&boundaries.patches) {
+            if cond.wall_velocity().is_some() {
+                for f in patch.faces() {
+                    walls.push(WallFace {
+                        face: f,
+                        cell: g.owner[f],
+                        y_m: mesh.wall_distance[f - ni],
+                    });
+                }
+            }
+        }
+        let mu_t = vec![
+            fluid.density_kg_m3 * constants.c_mu * initial[0].powi(2) / initial[1];
+            g.n_cells()
+        ];
+        KEpsilon {
+            constants,
+            wall: WallFunction {
+                c_mu: constants.c_mu,
+                ..WallFunction::default()
+            },
+            k,
+            epsilon,
+            mu_t,
+            wall_values: Vec::new(),
+            walls,
+            floors: [1e-10 * initial[0], 1e-10 * initial[1]],
+            solver: BiCgStab::new(mesh),
+            matrix: FvMatrix::zeros(mesh),
+        }
+    }
+
+    /// Effective viscosity `mu + mu_t` per cell and per face (walls: the wall-function `mu_w`), Pa s.
+    pub fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
+        let mu = fluid.viscosity_pa_s;
+        let rho = fluid.density_kg_m3;
+        let g = &mesh.mesh;
+        let ni = mesh.n_internal();
+        let cell: Vec<f64> = self.mu_t.iter().map(|t| mu + t).collect();
+        let mut face: Vec<f64> = (0..g.n_faces())
+            .map(|f| {
+                if f < ni {
+                    mesh.interpolate(f, cell[g.owner[f]], cell[g.neighbour[f]])
+                } else {
+                    let (k, e) = (self.k.boundary[f - ni], self.epsilon.boundary[f - ni]);
+                    mu + rho * self.constants.c_mu * k * k / e.max(self.floors[1])
+                }
+            })
+            .collect();
+        for (w, v) in self.walls.iter().zip(&self.wall_values) {
+            face[w.face] = v.mu_wall;
+        }
+        (cell, face)
+    }
+
+    fn update_wall_functions(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2]) {
+        let g = &mesh.mesh;
+        let ni = mesh.n_internal();
+        self.wall_values = self
+            .walls
+            .iter()
+            .map(|w| {
+                let b = w.face - ni;
+                let n = g.face_normal[w.face];
+                let du = [
+                    u[Z].internal[w.cell] - u[Z].boundary[b],
+                    u[R].internal[w.cell] - u[R].boundary[b],
+                ];
+                let dn = du[Z] * n[Z] + du[R] * n[R];
+                let du_t = (du[Z] - dn * n[Z]).hypot(du[R] - dn * n[R]);
+                self.wall.evaluate(
+                    self.k.internal[w.cell],
+                    du_t,
+                    w.y_m,
+                    fluid.density_kg_m3,
+                    fluid.viscosity_pa_s,
+                )
+            })
+            .collect();
+    }
+
+    /// Area-weighted wall-function production and epsilon of each wall cell: (cell, G, eps).
+    fn wall_cells(&self, mesh: &FvMesh) -> Vec<(usize, f64, f64)> {
+        let mut acc: std::collections::BTreeMap<usize, (f64, f64, f64)> = Default::default();
+        for (w, v) in self.walls.iter().zip(&self.wall_values) {
+            let a = mesh.mesh.face_length[w.face];
+            let e = acc.entry(w.cell).or_insert((0.0, 0.0, 0.0));
+            e.0 += a * v.production;
+            e.1 += a * v.epsilon;
+            e.2 += a;
+        }
+        acc.into_iter()
+            .map(|(c, (g, eps, a))| (c, g / a, eps / a))
+            .collect()
+    }
+
+    /// Solves the epsilon and k equations once for the current flow; returns their normalised
+    /// residuals `[k, epsilon]` and updates `mu_t`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn correct(
+        &mut self,
+        mesh: &FvMesh,
+        fluid: &Fluid,
+        u: &[Field; 2],
+        phi: &[f64],
+        scheme: ConvectionScheme,
+        relax: f64,
+        iteration: usize,
+    ) -> Result<[f64; 2], SolverError> {
+        let g = &mesh.mesh;
+        let rho = fluid.density_kg_m3;
+        let mu = fluid.viscosity_pa_s;
+        let c = self.constants;
+        let n = g.n_cells();
+        let gu = [green_gauss(mesh, &u[Z]), green_gauss(mesh, &u[R])];
+        let mut production: Vec<f64> = (0..n)
+            .map(|i| {
+                let r = g.cell_centre[i][R];
+                let (dzz, dzr) = (gu[Z][i][Z], gu[Z][i][R]);
+                let (drz, drr) = (gu[R][i][Z], gu[R][i][R]);
+                let hoop = u[R].internal[i] / r;
+                let s2 = 2.0 * (dzz * dzz + drr * drr + hoop * hoop) + (dzr + drz).powi(2);
+                self.mu_t[i] * s2
+            })
+            .collect();
+        self.update_wall_functions(mesh, fluid, u);
+        let wall_cells = self.wall_cells(mesh);
+        for &(cell, gw, _) in &wall_cells {
+            production[cell] = gw;
+        }
+        // Diffusivity mu + mu_t / sigma on faces (boundary faces: the owner's mu_t).
+        let face_visc = |sigma: f64, mu_t: &[f64]| -> Vec<f64> {
+            let ni = mesh.n_internal();
+            (0..g.n_faces())
+                .map(|f| {
+                    let t = if f < ni {
+                        mesh.interpolate(f, mu_t[g.owner[f]], mu_t[g.neighbour[f]])
+                    } else {
+                        mu_t[g.owner[f]]
+                    };
+                    mu + t / sigma
+                })
+                .collect()
+        };
+        let controls = KrylovControls::default();
+        // Dissipation.
+        let grad_e = green_gauss(mesh, &self.epsilon);
+        let gamma_e = face_visc(c.sigma_eps, &self.mu_t);
+        let m = &mut self.matrix;
+        m.clear();
+        convection(mesh, phi, &self.epsilon, &grad_e, scheme, m);
+        diffusion(mesh, &gamma_e, &self.epsilon, &grad_e, m);
+        let (k, e) = (&self.k.internal, &self.epsilon.internal);
+        explicit_source(
+            m,
+            (0..n).map(|i| c.c1 * production[i] * e[i] / k[i] * g.cell_volume[i]),
+        );
+        implicit_source(
+            m,
+            (0..n).map(|i| c.c2 * rho * e[i] / k[i] * g.cell_volume[i]),
+        );
+        m.relax(relax, e);
+        fix_values(
+            mesh,
+            m,
+            wall_cells.iter().map(|&(cell, _, eps)| (cell, eps)),
+        );
+        let res_e = m.normalised_residual(mesh, e);
+        self.solver.solve(m, &mut self.epsilon.internal, &controls);
+        bound(&mut self.epsilon.internal, self.floors[1]);
+        self.epsilon.update_boundary(mesh);
+        // Turbulence kinetic energy.
+        let grad_k = green_gauss(mesh, &self.k);
+        let gamma_k = face_visc(c.sigma_k, &self.mu_t);
+        let m = &mut self.matrix;
+        m.clear();
+        convection(mesh, phi, &self.k, &grad_k, scheme, m);
+        diffusion(mesh, &gamma_k, &self.k, &grad_k, m);
+        let (k, e) = (&self.k.internal, &self.epsilon.internal);
+        explicit_source(m, (0..n).map(|i| production[i] * g.cell_volume[i]));
+        implicit_source(m, (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]));
+        m.relax(relax, k);
+        let res_k = m.normalised_residual(mesh, k);
+        self.solver.solve(m, &mut self.k.internal, &controls);
+        bound(&mut self.k.internal, self.floors[0]);
+        self.k.update_boundary(mesh);
+        for (name, r, f) in [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)] {
+            if !r.is_finite() || !f.is_finite() {
+                return Err(SolverError::Diverged {
+                    iteration,
+                    equation: name,
+                    residual: r,
+                });
+            }
+        }
+        for i in 0..n {
+            self.mu_t[i] = rho * c.c_mu * self.k.internal[i].powi(2) / self.epsilon.internal[i];
+        }
+        Ok([res_k, res_e])
+    }
+
+    /// `y*` of every wall face from the last correction (aligned with `walls`).
+    pub fn y_star(&self) -> Vec<f64> {
+        self.wall_values.iter().map(|v| v.y_star).collect()
+    }
+}
+
+/// Imposes `x_c = value` in the listed cells: unit diagonal, zero row off-diagonals.
+fn fix_values(mesh: &FvMesh, m: &mut FvMatrix, cells: impl Iterator<Item = (usize, f64)>) {
+    let g = &mesh.mesh;
+    let mut fixed = vec![None; g.n_cells()];
+    for (c, v) in cells {
+        fixed[c] = Some(v);
+    }
+    for f in 0..mesh.n_internal() {
+        if fixed[g.owner[f]].is_some() {
+            m.upper[f] = 0.0;
+        }
+        if fixed[g.neighbour[f]].is_some() {
+            m.lower[f] = 0.0;
+        }
+    }
+    for (c, v) in fixed.iter().enumerate() {
+        if let Some(v) = v {
+            m.diag[c] = 1.0;
+            m.source[c] = *v;
+        }
+    }
+}
+
+/// Floors every value at `floor` (> 0): no negative k or epsilon, ever. NaN is left for the
+/// divergence check to report.
+fn bound(x: &mut [f64], floor: f64) {
+    for v in x {
+        if *v < floor {
+            *v = floor;
+        }
+    }
+}

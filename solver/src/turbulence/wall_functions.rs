@@ -1,0 +1,136 @@
+//! Standard log-law wall functions (Launder & Spalding 1974), with `y*` based on k.
+//!
+//! For the wall-adjacent cell P at normal distance `y` from the wall:
+//! `u* = C_mu^(1/4) k_P^(1/2)`, `y* = u* y / nu`. Above the laminar-sublayer edge `y*_lam`
+//! (the intersection of `u+ = y+` and `u+ = ln(E y+)/kappa`, 11.53 for kappa 0.41, E 9.8), the wall
+//! shear is `tau_w = mu_w (u_P - u_w)_t / y` with the wall viscosity `mu_w = mu y* kappa / ln(E y*)`,
+//! below it the shear is laminar, `mu_w = mu` (both branches meet at `y*_lam`, where
+//! `kappa y* = ln(E y*)`). The production in P is `tau_w u* / (kappa y)` and epsilon in P is fixed to
+//! `C_mu^(3/4) k_P^(3/2) / (kappa y)` on both branches (Launder & Spalding; Versteeg &
+//! Malalasekera 3.12), so every wall value is continuous in y*: switching to `2 nu k / y^2` below
+//! `y*_lam` would jump epsilon by a factor `C_mu^(1/2) y*_lam / (2 kappa)` = 4.2 and make SIMPLE
+//! cycle between the branches at low port velocities. Moving walls use the velocity relative to
+//! the wall.
+
+/// Log-law constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallFunction {
+    /// von Karman constant.
+    pub kappa: f64,
+    /// Log-law roughness constant of a smooth wall.
+    pub e: f64,
+    /// C_mu of the k-epsilon model.
+    pub c_mu: f64,
+}
+
+impl Default for WallFunction {
+    fn default() -> Self {
+        WallFunction {
+            kappa: 0.41,
+            e: 9.8,
+            c_mu: 0.09,
+        }
+    }
+}
+
+/// A wall boundary face and its owner cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallFace {
+    /// Face index.
+    pub face: usize,
+    /// Owner (wall-adjacent) cell.
+    pub cell: usize,
+    /// Normal distance from the cell centre to the wall, m.
+    pub y_m: f64,
+}
+
+/// What a wall function gives for one wall face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallValues {
+    /// `y* = C_mu^(1/4) sqrt(k) y / nu`.
+    pub y_star: f64,
+    /// Effective wall viscosity for the momentum flux, Pa s.
+    pub mu_wall: f64,
+    /// Production of k in the wall cell per unit volume, W/m^3 (per unit density: times rho).
+    pub production: f64,
+    /// Dissipation fixed in the wall cell, m^2/s^3.
+    pub epsilon: f64,
+}
+
+impl WallFunction {
+    /// The laminar-sublayer edge `y*_lam`: the root of `y = ln(E y) / kappa` (fixed-point).
+    pub fn y_star_laminar(&self) -> f64 {
+        let mut y = 11.0;
+        for _ in 0..50 {
+            y = (self.e * y).ln() / self.kappa;
+        }
+        y
+    }
+
+    /// Wall values for a cell with turbulence energy `k` (m^2/s^2) and tangential speed relative
+    /// to the wall `du_t` (m/s), at distance `y` (m), density `rho` and viscosity `mu`.
+    pub fn evaluate(&self, k: f64, du_t: f64, y: f64, rho: f64, mu: f64) -> WallValues {
+        let nu = mu / rho;
+        let u_star = self.c_mu.powf(0.25) * k.max(0.0).sqrt();
+        let y_star = u_star * y / nu;
+        let mu_wall = if y_star > self.y_star_laminar() {
+            mu * y_star * self.kappa / (self.e * y_star).ln()
+        } else {
+            mu
+        };
+        let tau_w = mu_wall * du_t.abs() / y;
+        WallValues {
+            y_star,
+            mu_wall,
+            production: tau_w * u_star / (self.kappa * y),
+            epsilon: self.c_mu.powf(0.75) * k.max(0.0).powf(1.5) / (self.kappa * y),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn laminar_edge_is_where_the_linear_and_log_laws_meet() {
+        let w = WallFunction::default();
+        let y = w.y_star_laminar();
+        assert!((y - (w.e * y).ln() / w.kappa).abs() < 1e-10);
+        assert!((y - 11.53).abs() < 0.01, "{y}");
+    }
+
+    #[test]
+    fn wall_values_are_continuous_across_the_sublayer_edge() {
+        let w = WallFunction::default();
+        let (rho, mu, k, du) = (1000.0, 1e-3, 0.01, 1.0);
+        let u_star = w.c_mu.powf(0.25) * k.sqrt();
+        let y_edge = w.y_star_laminar() * mu / (rho * u_star);
+        let below = w.evaluate(k, du, y_edge * (1.0 - 1e-9), rho, mu);
+        let above = w.evaluate(k, du, y_edge * (1.0 + 1e-9), rho, mu);
+        for (a, b) in [
+            (below.mu_wall, above.mu_wall),
+            (below.production, above.production),
+            (below.epsilon, above.epsilon),
+        ] {
+            assert!((a / b - 1.0).abs() < 1e-6, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn wall_shear_reproduces_the_log_law_in_equilibrium() {
+        // In equilibrium u_tau = C_mu^(1/4) sqrt(k); a cell at y+ = 50 moving at the log-law speed
+        // u = u_tau ln(E y+)/kappa must see tau_w = rho u_tau^2.
+        let w = WallFunction::default();
+        let (rho, mu, u_tau) = (1000.0, 1e-3, 0.05);
+        let k = u_tau * u_tau / w.c_mu.sqrt();
+        let y = 50.0 * mu / (rho * u_tau);
+        let u = u_tau * (w.e * 50.0).ln() / w.kappa;
+        let v = w.evaluate(k, u, y, rho, mu);
+        let tau = v.mu_wall * u / y;
+        assert!((tau / (rho * u_tau * u_tau) - 1.0).abs() < 1e-12, "{tau}");
+        assert!((v.y_star - 50.0).abs() < 1e-9);
+        // Local equilibrium: production equals dissipation, rho epsilon = P.
+        assert!((v.production / (rho * v.epsilon) - 1.0).abs() < 1e-12);
+    }
+}

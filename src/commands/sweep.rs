@@ -1,0 +1,192 @@
+//! `portdamp sweep CASE [--out DIR]`: every velocity of `flow.velocities`, in parallel, into the
+//! damping lookup table (`damping.csv`, `damping.json`), one VTU per point with a `sweep.pvd`
+//! collection, and the plots of figures E.8-E.12.
+
+use crate::case::{Case, CaseError};
+use crate::commands::solve::{read_case, yplus_advice};
+use crate::output::plots::{line_plot, Series};
+use crate::output::{table, vtu, write_fields, write_json};
+use crate::pipeline::{self, Solved, Summary};
+use anyhow::Context;
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Solves every velocity of the case in parallel; returns the point results in velocity order.
+pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<Vec<Solved>> {
+    let velocities = &case.flow.velocities;
+    if velocities.is_empty() {
+        return Err(CaseError {
+            key: "flow.velocities".to_string(),
+            value: "[]".to_string(),
+            allowed: "a sweep needs a non-empty, increasing list of non-zero velocities in m/s"
+                .to_string(),
+        }
+        .into());
+    }
+    // Points run in parallel with rayon; each linear solve stays on its own thread.
+    solver::linear::use_single_thread();
+    let bars = MultiProgress::with_draw_target(if quiet {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    });
+    let overall = bars.add(ProgressBar::new(velocities.len() as u64));
+    overall.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} points {elapsed}")
+            .expect("template"),
+    );
+    overall.set_prefix(case.name.clone());
+    let style = ProgressStyle::with_template("  v = {prefix:>9} m/s [{bar:30}] {pos:>5} it  {msg}")
+        .expect("template");
+    let results: Vec<anyhow::Result<Solved>> = velocities
+        .par_iter()
+        .map(|&v| {
+            let bar = bars.add(ProgressBar::new(case.solver.max_iterations as u64));
+            bar.set_style(style.clone());
+            bar.set_prefix(format!("{v}"));
+            let solved = pipeline::solve(case, v, |r| {
+                bar.set_position(r.iteration as u64);
+                if r.iteration.is_multiple_of(10) {
+                    bar.set_message(format!("max residual {:.2e}", r.max()));
+                }
+            });
+            bar.finish_with_message(match &solved {
+                Ok(s) if s.summary.converged => format!("converged ({:?})", s.summary.convergence),
+                Ok(_) => "NOT converged".to_string(),
+                Err(e) => format!("failed: {e}"),
+            });
+            overall.inc(1);
+            if !quiet && !console_is_terminal() {
+                match &solved {
+                    Ok(s) => eprintln!(
+                        "{} v = {v} m/s: {} after {} iterations, c = {:.4e} N s/m",
+                        case.name,
+                        if s.summary.converged {
+                            "converged"
+                        } else {
+                            "NOT converged"
+                        },
+                        s.summary.iterations,
+                        s.summary.damping_n_s_m
+                    ),
+                    Err(e) => eprintln!("{} v = {v} m/s failed: {e:#}", case.name),
+                }
+            }
+            solved.with_context(|| format!("sweep point v = {v} m/s"))
+        })
+        .collect();
+    overall.finish();
+    results.into_iter().collect()
+}
+
+fn console_is_terminal() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal()
+}
+
+/// Writes the table, the fields of every point, the collection and the plots into `out`.
+pub fn write_sweep(
+    case: &Case,
+    points: &[Solved],
+    out: &Path,
+) -> anyhow::Result<table::DampingJson> {
+    let summaries: Vec<Summary> = points.iter().map(|p| p.summary.clone()).collect();
+    let json = table::damping_json(&summaries, case.fluid.density_kg_m3)?;
+    let mut entries = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let file = format!("fields-{i:02}.vtu");
+        write_fields(&out.join(&file), p, case.fluid.density_kg_m3)?;
+        write_json(&out.join(format!("summary-{i:02}.json")), &p.summary)?;
+        entries.push((p.summary.velocity_m_s, file));
+    }
+    vtu::write_pvd(&out.join("sweep.pvd"), &entries)?;
+    table::write_csv(&out.join("damping.csv"), &summaries)?;
+    write_json(&out.join("damping.json"), &json)?;
+    plot_sweep(out, &case.name, &summaries)?;
+    Ok(json)
+}
+
+/// The seed-style plots of one sweep: pressure drops, force and damping against velocity.
+pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
+    let series = |label: &str, f: &dyn Fn(&Summary) -> f64| Series {
+        label: label.to_string(),
+        points: s.iter().map(|p| (p.velocity_m_s, f(p))).collect(),
+    };
+    let v = "relative velocity x' [m/s]";
+    line_plot(
+        &out.join("pressure-drop.svg"),
+        &format!("{name}: total-pressure drop (cf. E.8-E.10)"),
+        v,
+        "pressure drop [Pa]",
+        &[
+            series("dp_inlet", &|p| p.dp_inlet_pa),
+            series("dp_outlet", &|p| p.dp_outlet_pa),
+            series("dp_total", &|p| p.dp_total_pa),
+        ],
+    )?;
+    line_plot(
+        &out.join("force.svg"),
+        &format!("{name}: axial port force F_z (cf. E.11)"),
+        v,
+        "F_z [N]",
+        &[series("F_z", &|p| p.force_z_n)],
+    )?;
+    line_plot(
+        &out.join("damping.svg"),
+        &format!("{name}: damping c = F_z / x' (cf. E.12)"),
+        v,
+        "c [N s/m]",
+        &[series("c", &|p| p.damping_n_s_m)],
+    )
+}
+
+/// The `sweep` subcommand.
+pub fn run(case_path: &Path, out: &Path, quiet: bool) -> anyhow::Result<()> {
+    let case = read_case(case_path)?;
+    let points = sweep(&case, quiet)?;
+    let json = write_sweep(&case, &points, out)?;
+    report(&case, &points, &json, out);
+    Ok(())
+}
+
+/// Prints the table and flags unconverged points and y+ outside 30-100.
+pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &Path) {
+    println!(
+        "{:>12} {:>12} {:>12} {:>12} {:>11} {:>12} {:>9}",
+        "v [m/s]", "dp_in [Pa]", "dp_out [Pa]", "dp_tot [Pa]", "F_z [N]", "c [N s/m]", "converged"
+    );
+    for p in points {
+        let s = &p.summary;
+        println!(
+            "{:>12.5} {:>12.4e} {:>12.4e} {:>12.4e} {:>11.4e} {:>12.4e} {:>9}",
+            s.velocity_m_s,
+            s.dp_inlet_pa,
+            s.dp_outlet_pa,
+            s.dp_total_pa,
+            s.force_z_n,
+            s.damping_n_s_m,
+            s.converged
+        );
+    }
+    println!(
+        "force law F = c_lin v + c_quad v|v|: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
+        json.c_lin_n_s_m, json.c_quad_n_s2_m2, json.r_squared, json.fit_rows
+    );
+    if !json.unconverged_velocities_m_s.is_empty() {
+        eprintln!(
+            "warning: {} point(s) did not converge and are marked converged = false in the table: {:?} m/s",
+            json.unconverged_velocities_m_s.len(),
+            json.unconverged_velocities_m_s
+        );
+    }
+    for p in points {
+        if let Some(advice) = yplus_advice(case, &p.summary) {
+            eprintln!("warning: v = {} m/s: {advice}", p.summary.velocity_m_s);
+        }
+    }
+    println!(
+        "wrote {}/damping.csv, damping.json, sweep.pvd, *.svg",
+        out.display()
+    );
+}

@@ -1,0 +1,135 @@
+//! The damping lookup table of a sweep: `damping.csv` (the dynamics crate's input format) and
+//! `damping.json` (the same rows with K and the point summaries, plus the force-law fit).
+
+use super::write_atomic;
+use crate::pipeline::Summary;
+use dynamics::damping::{fit_force_law, DampingRow, DAMPING_CSV_HEADER};
+use serde::Serialize;
+use std::path::Path;
+
+/// One row of `damping.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonRow {
+    /// The CSV columns.
+    #[serde(flatten)]
+    pub row: DampingRow,
+    /// Loss coefficient `|dp_total| / (rho V_port^2 / 2)` on the port bulk velocity.
+    pub loss_coefficient_k: f64,
+    /// Port bulk velocity, m/s.
+    pub port_velocity_m_s: f64,
+    /// Reynolds number in the port.
+    pub reynolds_port: f64,
+    /// SIMPLE iterations.
+    pub iterations: usize,
+    /// How the point converged.
+    pub convergence: solver::monitor::Convergence,
+    /// Area-weighted mean y+ on the port walls.
+    pub yplus_mean: f64,
+    /// Wall-clock seconds.
+    pub wall_seconds: f64,
+}
+
+/// `damping.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct DampingJson {
+    /// Case name.
+    pub name: String,
+    /// Turbulence model.
+    pub model: String,
+    /// Cells of the mesh.
+    pub cells: usize,
+    /// Force-law fit `F(v) = c_lin v + c_quad v|v|` over the converged rows, N s/m.
+    pub c_lin_n_s_m: f64,
+    /// Quadratic coefficient of the fit, N s^2/m^2.
+    pub c_quad_n_s2_m2: f64,
+    /// Coefficient of determination of the fit.
+    pub r_squared: f64,
+    /// Rows used by the fit (the converged ones).
+    pub fit_rows: usize,
+    /// Rows whose solve did not converge (kept in the table, marked `converged = false`).
+    pub unconverged_velocities_m_s: Vec<f64>,
+    /// All rows, in velocity order.
+    pub rows: Vec<JsonRow>,
+}
+
+/// The CSV row of a point summary.
+pub fn damping_row(s: &Summary) -> DampingRow {
+    DampingRow {
+        velocity_m_s: s.velocity_m_s,
+        dp_inlet_pa: s.dp_inlet_pa,
+        dp_outlet_pa: s.dp_outlet_pa,
+        dp_total_pa: s.dp_total_pa,
+        force_z_n: s.force_z_n,
+        damping_n_s_m: s.damping_n_s_m,
+        converged: s.converged,
+    }
+}
+
+/// Builds `damping.json` from the point summaries (velocity order) at density `rho`.
+pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJson> {
+    let first = summaries
+        .first()
+        .ok_or_else(|| anyhow::anyhow!("a sweep needs at least one point"))?;
+    let rows: Vec<JsonRow> = summaries
+        .iter()
+        .map(|s| JsonRow {
+            row: damping_row(s),
+            loss_coefficient_k: s.dp_total_pa.abs() / (0.5 * rho * s.port_velocity_m_s.powi(2)),
+            port_velocity_m_s: s.port_velocity_m_s,
+            reynolds_port: s.reynolds_port,
+            iterations: s.iterations,
+            convergence: s.convergence,
+            yplus_mean: s.yplus_mean,
+            wall_seconds: s.wall_seconds,
+        })
+        .collect();
+    let good: Vec<&Summary> = summaries.iter().filter(|s| s.converged).collect();
+    let v: Vec<f64> = good.iter().map(|s| s.velocity_m_s).collect();
+    let f: Vec<f64> = good.iter().map(|s| s.force_z_n).collect();
+    let fit = if v.len() >= 2 {
+        Some(fit_force_law(&v, &f).map_err(|e| anyhow::anyhow!("force-law fit: {e}"))?)
+    } else {
+        None
+    };
+    Ok(DampingJson {
+        name: first.name.clone(),
+        model: first.model.clone(),
+        cells: first.cells,
+        c_lin_n_s_m: fit.map_or(0.0, |f| f.law.linear_n_s_m),
+        c_quad_n_s2_m2: fit.map_or(0.0, |f| f.law.quadratic_n_s2_m2),
+        r_squared: fit.map_or(0.0, |f| f.r_squared),
+        fit_rows: fit.map_or(0, |f| f.rows),
+        unconverged_velocities_m_s: summaries
+            .iter()
+            .filter(|s| !s.converged)
+            .map(|s| s.velocity_m_s)
+            .collect(),
+        rows,
+    })
+}
+
+/// Writes `damping.csv` (header exactly [`DAMPING_CSV_HEADER`]) atomically.
+pub fn write_csv(path: &Path, summaries: &[Summary]) -> anyhow::Result<()> {
+    let mut text = String::from(DAMPING_CSV_HEADER);
+    text.push('\n');
+    for s in summaries {
+        let r = damping_row(s);
+        let values = [
+            r.velocity_m_s,
+            r.dp_inlet_pa,
+            r.dp_outlet_pa,
+            r.dp_total_pa,
+            r.force_z_n,
+            r.damping_n_s_m,
+        ];
+        if values.iter().any(|v| !v.is_finite()) {
+            anyhow::bail!(
+                "non-finite value in the damping row at {} m/s: {values:?}",
+                r.velocity_m_s
+            );
+        }
+        let cols: Vec<String> = values.iter().map(|v| format!("{v:.10e}")).collect();
+        text.push_str(&format!("{},{}\n", cols.join(","), r.converged));
+    }
+    write_atomic(path, text.as_bytes())
+}
