@@ -58,10 +58,15 @@ struct RawFluid {
 #[serde(untagged)]
 enum RawEnd {
     Named(String),
-    Cone {
-        cone_half_angle_deg: f64,
-        mouth_diameter: Option<f64>,
-    },
+    Cone(RawCone),
+    Other(toml::Value),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCone {
+    cone_half_angle_deg: f64,
+    mouth_diameter: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -212,13 +217,19 @@ fn port_end(key: &str, raw: Option<RawEnd>, reservoir_d: f64) -> Result<PortEnd,
             format!("{s:?}"),
             "must be \"sudden\" or { cone_half_angle_deg = <deg>, mouth_diameter = <m> }",
         )),
-        Some(RawEnd::Cone {
+        Some(RawEnd::Cone(RawCone {
             cone_half_angle_deg,
             mouth_diameter,
-        }) => Ok(PortEnd::Cone {
+        })) => Ok(PortEnd::Cone {
             half_angle_deg: cone_half_angle_deg,
             mouth_diameter_m: mouth_diameter.unwrap_or(reservoir_d),
         }),
+        Some(RawEnd::Other(v)) => Err(bad(
+            key,
+            v.to_string(),
+            "must be \"sudden\" or { cone_half_angle_deg = <deg>, mouth_diameter = <m> } (only these two keys; \
+             mouth_diameter defaults to reservoir_diameter)",
+        )),
     }
 }
 
@@ -268,6 +279,51 @@ impl Case {
             .clone()
             .ok_or_else(|| missing("geometry.kind", "\"pipe\", \"port\" or \"profile\""))?;
         let length = "a length in m > 0";
+        let given: Vec<(&str, bool)> = vec![
+            ("reservoir_diameter", g.reservoir_diameter.is_some()),
+            ("port_diameter", g.port_diameter.is_some()),
+            ("port_length", g.port_length.is_some()),
+            ("upstream_length", g.upstream_length.is_some()),
+            ("downstream_length", g.downstream_length.is_some()),
+            ("inlet", g.inlet.is_some()),
+            ("outlet", g.outlet.is_some()),
+            ("diameter", g.diameter.is_some()),
+            ("length", g.length.is_some()),
+            ("wall", g.wall.is_some()),
+        ];
+        let allowed: &[&str] = match kind_name.as_str() {
+            "pipe" => &["diameter", "length"],
+            "port" => &[
+                "reservoir_diameter",
+                "port_diameter",
+                "port_length",
+                "upstream_length",
+                "downstream_length",
+                "inlet",
+                "outlet",
+            ],
+            "profile" => &[
+                "reservoir_diameter",
+                "upstream_length",
+                "downstream_length",
+                "wall",
+            ],
+            _ => &[],
+        };
+        if let Some((k, _)) = given
+            .iter()
+            .find(|(k, present)| *present && !allowed.is_empty() && !allowed.contains(k))
+        {
+            return Err(bad(
+                &format!("geometry.{k}"),
+                "(given)",
+                &format!(
+                    "is not a key of kind = {kind_name:?} (its keys: {})",
+                    allowed.join(", ")
+                ),
+            )
+            .into());
+        }
         let (kind, outline, inlet_d) = match kind_name.as_str() {
             "pipe" => {
                 let d = need(g.diameter, "geometry.diameter", length)?;
@@ -313,30 +369,7 @@ impl Case {
                 .into())
             }
         };
-        let stray: &[(&str, bool)] = match kind {
-            GeometryKind::Pipe => &[
-                ("reservoir_diameter", g.reservoir_diameter.is_some()),
-                ("port_diameter", g.port_diameter.is_some()),
-                ("wall", g.wall.is_some()),
-            ],
-            GeometryKind::Port => &[
-                ("diameter", g.diameter.is_some()),
-                ("wall", g.wall.is_some()),
-            ],
-            GeometryKind::Profile => &[
-                ("diameter", g.diameter.is_some()),
-                ("port_diameter", g.port_diameter.is_some()),
-                ("port_length", g.port_length.is_some()),
-            ],
-        };
-        if let Some((k, _)) = stray.iter().find(|(_, present)| *present) {
-            return Err(bad(
-                &format!("geometry.{k}"),
-                "(given)",
-                &format!("is not a key of kind = {kind_name:?}"),
-            )
-            .into());
-        }
+
         raw.mesh.validate()?;
         let flow = flow_spec(raw.flow, kind, inlet_d)?;
         validate_solver(&raw.solver)?;
@@ -484,6 +517,31 @@ fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
     }
     if !(s.tolerance.is_finite() && s.tolerance > 0.0 && s.tolerance < 1.0) {
         return Err(bad("solver.tolerance", s.tolerance, "must lie in (0, 1)"));
+    }
+    if !(s.plateau_tolerance.is_finite() && s.plateau_tolerance > 0.0 && s.plateau_tolerance < 1.0)
+    {
+        return Err(bad(
+            "solver.plateau_tolerance",
+            s.plateau_tolerance,
+            "must lie in (0, 1)",
+        ));
+    }
+    if !(s.integral_tolerance.is_finite()
+        && s.integral_tolerance > 0.0
+        && s.integral_tolerance < 1.0)
+    {
+        return Err(bad(
+            "solver.integral_tolerance",
+            s.integral_tolerance,
+            "must lie in (0, 1)",
+        ));
+    }
+    if s.settle_window < 50 {
+        return Err(bad(
+            "solver.settle_window",
+            s.settle_window,
+            "must be >= 50 iterations",
+        ));
     }
     if !(s.divergence_limit.is_finite() && s.divergence_limit > 1.0) {
         return Err(bad(

@@ -8,3 +8,4 @@ pub mod commands;
 pub mod output;
 pub mod pipeline;
 pub mod progress;
+pub mod validate;

@@ -44,6 +44,16 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run the validation cases (analytic and published references); print the table and write
+    /// validation.json. Exit code 4 when a check fails.
+    Validate {
+        /// Coarser meshes and fewer points: a few minutes on 2 cores (part of the test suite).
+        #[arg(long)]
+        quick: bool,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Mesh a case, check the mesh invariants, print its quality and write mesh.vtu.
     Mesh {
         /// Case file (TOML).
@@ -73,6 +83,14 @@ fn main() -> ExitCode {
             quiet,
         } => commands::solve::run(&case, velocity, &out, quiet),
         Command::Sweep { case, out, quiet } => commands::sweep::run(&case, &out, quiet),
+        Command::Validate { quick, out } => match commands::validate::run(quick, &out) {
+            Ok(true) => Ok(()),
+            Ok(false) => {
+                eprintln!("error: a validation check failed (see the table)");
+                return ExitCode::from(4);
+            }
+            Err(e) => Err(e),
+        },
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),
     };

@@ -73,6 +73,10 @@ pub struct Summary {
     pub yplus_max: f64,
     /// Area-weighted mean first-cell y+ on the port walls.
     pub yplus_mean: f64,
+    /// Area-weighted mean first-cell y+ on the bore and cones only (port-wall faces facing
+    /// radially, |n_r| > |n_z|): where the wall shear that damps the port acts; the flat port
+    /// faces hold stagnation regions of low y+ by nature.
+    pub yplus_bore_mean: f64,
     /// Residuals of the last iteration.
     pub final_residuals: Residuals,
     /// Wall-clock time of mesh, set-up and solve, s.
@@ -215,7 +219,7 @@ fn summarise(
     let mesh = &s.mesh;
     let flow = &sol.flow;
     let rho = case.fluid.density_kg_m3;
-    let plane = |k| report::area_averaged_pressure(mesh, flow, k);
+    let plane = |k| report::area_averaged_pressure(mesh, flow, rho, k);
     let total = |k| report::mass_weighted_total_pressure(mesh, flow, rho, k);
     let missing = || anyhow::anyhow!("the mesh lacks an inlet or outlet patch");
     let dp_static = plane(PatchKind::Inlet).ok_or_else(missing)?
@@ -249,6 +253,16 @@ fn summarise(
     let (faces, yplus) = wall_yplus(s, sol);
     let [yplus_min, yplus_max, yplus_mean] =
         report::wall_statistics(mesh, &faces, &yplus, PatchKind::PortWall).unwrap_or([0.0; 3]);
+    let radial: Vec<(usize, f64)> = faces
+        .iter()
+        .zip(&yplus)
+        .filter(|(f, _)| mesh.mesh.face_normal[**f][R].abs() > mesh.mesh.face_normal[**f][Z].abs())
+        .map(|(f, y)| (*f, *y))
+        .collect();
+    let (bore_faces, bore_yplus): (Vec<usize>, Vec<f64>) = radial.into_iter().unzip();
+    let yplus_bore_mean =
+        report::wall_statistics(mesh, &bore_faces, &bore_yplus, PatchKind::PortWall)
+            .map_or(yplus_mean, |s| s[2]);
     let z_max = case.outline.z_max();
     let summary = Summary {
         name: case.name.clone(),
@@ -278,6 +292,7 @@ fn summarise(
         yplus_min,
         yplus_max,
         yplus_mean,
+        yplus_bore_mean,
         final_residuals: last,
         wall_seconds: seconds,
     };

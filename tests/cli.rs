@@ -110,12 +110,12 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         ),
         (
             "zero-velocity",
-            sudden.replace("velocity = 0.0002 ", "velocity = 0.0 "),
+            sudden.replace("velocity = 0.05 ", "velocity = 0.0 "),
             "flow.velocity = 0: must be a finite, non-zero velocity",
         ),
         (
             "model",
-            sudden.replace("model = \"laminar\"", "model = \"spalart\""),
+            sudden.replace("model = \"k-epsilon\"", "model = \"spalart\""),
             "flow.model = \"spalart\"",
         ),
         (
@@ -159,7 +159,7 @@ fn unreadable_case_file_exits_2() {
 #[test]
 fn diverging_solve_stops_naming_iteration_and_equation() {
     // Full SIMPLE steps with no relaxation and central differencing at Re_port ~ 58 000.
-    let text = seed("seed-sudden.toml").replace("velocity = 0.0002 ", "velocity = 0.05 ")
+    let text = seed("seed-sudden.toml").replace("model = \"k-epsilon\"", "model = \"laminar\"")
         + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n";
     let (code, err, out) = solve("diverge", &text);
     assert_eq!(code, 3, "{err}");

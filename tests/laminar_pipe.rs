@@ -17,7 +17,7 @@ fn hagen_poiseuille_gradient_and_centreline_velocity() {
     let (d, mu, l) = (0.010, 1.0e-3, 0.400);
     let exact = 32.0 * mu * u / (d * d);
     // Entrance length ~0.06 Re d = 60 mm: the last half of the 400 mm pipe is developed.
-    let dpdz = -axis_pressure_gradient(&s, 0.5 * l, 0.9 * l);
+    let dpdz = -axis_pressure_gradient(&s, 0.5 * l, 0.9 * l).unwrap();
     assert!(rel(dpdz, exact).abs() < 0.01, "dp/dz {dpdz} vs {exact}");
     let cells = axis_cells(&s);
     let (_, r, _, uc) = cells.iter().copied().find(|c| c.0 > 0.85 * l).unwrap();
@@ -43,7 +43,7 @@ fn poiseuille_error(n: usize) -> f64 {
     let s = pipeline::solve(&case, u, |_| {}).unwrap();
     assert!(s.summary.converged, "n = {n}");
     let exact = 32.0 * 1.0e-3 * u / (0.01f64 * 0.01);
-    rel(-axis_pressure_gradient(&s, 0.015, 0.045), exact).abs()
+    rel(-axis_pressure_gradient(&s, 0.015, 0.045).unwrap(), exact).abs()
 }
 
 #[test]

@@ -23,7 +23,7 @@ pub struct MeshControls {
     pub radial_cells: usize,
     /// Axial to radial cell size ratio of the core cells, > 0.
     pub aspect_ratio: f64,
-    /// Largest to smallest cell spacing within a graded block, >= 1.
+    /// Largest to smallest cell spacing within a graded block, in [1, 100].
     pub wall_grading: f64,
     /// Fewest cells across any block in either direction, >= 1.
     pub min_block_cells: usize,

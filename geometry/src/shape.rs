@@ -87,6 +87,32 @@ impl Outline {
         )
     }
 
+    /// A duct whose wall is the polyline `top` of (z, r) points from z = 0 to its end (all one
+    /// `PortWall` patch): pipes with steps, expansions, contractions and cones for validation.
+    pub fn duct(top: Vec<[f64; 2]>) -> Result<Self, GeometryError> {
+        if top.len() < 2 || top[0][0] != 0.0 {
+            return Err(GeometryError::range(
+                "geometry.wall",
+                format!("{top:?}"),
+                "needs >= 2 points, the first at z = 0",
+            ));
+        }
+        for (i, p) in top.iter().enumerate() {
+            if !(p[0].is_finite() && p[1].is_finite() && p[1] > 0.0) {
+                return Err(GeometryError::range(
+                    &format!("geometry.wall[{i}]"),
+                    format!("{p:?}"),
+                    "r must be > 0",
+                ));
+            }
+        }
+        let top = drop_repeats(top);
+        let z_max = top[top.len() - 1][0];
+        positive("geometry.wall (duct length, last z)", z_max)?;
+        let patches = vec![PatchKind::PortWall; top.len() - 1];
+        Self::from_polyline(top, patches, Some([0.0, z_max]), "geometry.wall")
+    }
+
     /// A port of bore `port_diameter` and body length `port_length` between two reservoir gaps of a
     /// sleeve of bore `reservoir_diameter` (all m); each end is sudden or conical.
     pub fn port(

@@ -1,5 +1,9 @@
 //! Integrals a user reads off a solution: plane pressures, pressure drops, wall forces, damping.
 //!
+//! Plane pressures are mean static pressures: in turbulent flow the solved `p` holds the
+//! isotropic Reynolds stress `2/3 rho k` as well, which is subtracted. On walls k vanishes, so wall
+//! forces use `p` as solved.
+//!
 //! All totals are over the full circle (a factor `2 pi` on the per-radian sums). Static pressure
 //! on a plane is area-averaged; total pressure `p + rho |u|^2 / 2` is mass-flow weighted. The
 //! force on a wall patch is what the fluid exerts on it: pressure `p_f S_f` (S out of the fluid)
@@ -11,14 +15,19 @@ use crate::simple::Flow;
 use geometry::{PatchKind, R, Z};
 use std::f64::consts::PI;
 
-/// Area-averaged static pressure on the faces of `kind`, Pa.
-pub fn area_averaged_pressure(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> Option<f64> {
+/// Area-averaged mean static pressure on the faces of `kind`, Pa (turbulent: `p - 2/3 rho k`).
+pub fn area_averaged_pressure(
+    mesh: &FvMesh,
+    flow: &Flow,
+    rho: f64,
+    kind: PatchKind,
+) -> Option<f64> {
     let g = &mesh.mesh;
     let patch = g.patch(kind)?;
     let ni = mesh.n_internal();
     let (mut pa, mut a) = (0.0, 0.0);
     for f in patch.faces() {
-        pa += flow.p.boundary[f - ni] * g.face_area[f];
+        pa += (flow.p.boundary[f - ni] - flow.static_pressure_offset(rho, f - ni)) * g.face_area[f];
         a += g.face_area[f];
     }
     Some(pa / a)
@@ -38,7 +47,8 @@ pub fn mass_weighted_total_pressure(
     for f in patch.faces() {
         let b = f - ni;
         let (uz, ur) = (flow.u[Z].boundary[b], flow.u[R].boundary[b]);
-        let p0 = flow.p.boundary[b] + 0.5 * rho * (uz * uz + ur * ur);
+        let p0 = flow.p.boundary[b] - flow.static_pressure_offset(rho, b)
+            + 0.5 * rho * (uz * uz + ur * ur);
         pm += p0 * flow.phi[f].abs();
         m += flow.phi[f].abs();
     }
@@ -124,7 +134,11 @@ pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> O
         let (o, n) = (g.owner[f], g.neighbour[f]);
         let uz = mesh.interpolate(f, flow.u[Z].internal[o], flow.u[Z].internal[n]);
         let ur = mesh.interpolate(f, flow.u[R].internal[o], flow.u[R].internal[n]);
-        let p = mesh.interpolate(f, flow.p.internal[o], flow.p.internal[n]);
+        let p = mesh.interpolate(
+            f,
+            flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
+            flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
+        );
         let w = flow.phi[f].abs();
         pm += (p + 0.5 * rho * (uz * uz + ur * ur)) * w;
         m += w;
@@ -151,4 +165,16 @@ pub fn wall_statistics(
         }
     }
     (area > 0.0).then(|| [lo, hi, sum / area])
+}
+
+/// Axial positions (m) of the planes of axial internal faces, sorted and distinct.
+pub fn axial_face_planes(mesh: &FvMesh) -> Vec<f64> {
+    let g = &mesh.mesh;
+    let mut z: Vec<f64> = (0..mesh.n_internal())
+        .filter(|&f| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12)
+        .map(|f| g.face_centre[f][Z])
+        .collect();
+    z.sort_by(f64::total_cmp);
+    z.dedup();
+    z
 }

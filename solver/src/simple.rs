@@ -28,6 +28,26 @@ pub struct Flow {
     pub p: Field,
     /// Face mass flux, kg/s per radian, out of the owner.
     pub phi: Vec<f64>,
+    /// Turbulence kinetic energy (m^2/s^2) after a turbulent solve. The momentum equation carries
+    /// the isotropic Reynolds stress `2/3 rho k` inside `p` (as OpenFOAM's kinematic pressure
+    /// does), so the mean static pressure is `p - 2/3 rho k`; see [`Flow::static_pressure_offset`].
+    pub k: Option<Field>,
+}
+
+impl Flow {
+    /// `2/3 rho k` on boundary face `b` (index `f - n_internal`), Pa; 0 in laminar flow.
+    pub fn static_pressure_offset(&self, rho: f64, b: usize) -> f64 {
+        self.k
+            .as_ref()
+            .map_or(0.0, |k| 2.0 / 3.0 * rho * k.boundary[b])
+    }
+
+    /// `2/3 rho k` in cell `c`, Pa; 0 in laminar flow.
+    pub fn static_pressure_offset_cell(&self, rho: f64, c: usize) -> f64 {
+        self.k
+            .as_ref()
+            .map_or(0.0, |k| 2.0 / 3.0 * rho * k.internal[c])
+    }
 }
 
 /// Normalised residuals of one outer iteration.
@@ -186,7 +206,7 @@ impl SimpleSolver {
         );
         let u = [uz, ur];
         let phi = pressure::interpolated_flux(m, self.fluid.density_kg_m3, &u);
-        Flow { u, p, phi }
+        Flow { u, p, phi, k: None }
     }
 
     /// Magnitude of the mass flux through the inlet patch, kg/s per radian.
@@ -395,6 +415,7 @@ impl SimpleSolver {
             }
         }
         let converged = convergence != Convergence::NotConverged;
+        flow.k = self.turbulence.as_ref().map(|ke| ke.k.clone());
         let integral_variation = monitor.variation();
         if let Some(r) = self.reference_cell {
             let p_ref = flow.p.internal[r];

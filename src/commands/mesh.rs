@@ -1,5 +1,5 @@
 //! `portdamp mesh CASE [--out DIR]`: mesh a case, check its invariants, print its quality and
-//! write `mesh.vtu` (cell fields: volume per radian, block-local aspect ratio) for inspection.
+//! write `mesh.vtu` (cell field: volume per radian) for inspection.
 
 use crate::commands::solve::read_case;
 use crate::output::vtu::{write_vtu, CellField};

@@ -4,6 +4,7 @@ pub mod mesh;
 pub mod run;
 pub mod solve;
 pub mod sweep;
+pub mod validate;
 
 use crate::case::CaseError;
 use geometry::GeometryError;

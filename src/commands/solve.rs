@@ -62,15 +62,16 @@ pub fn solve_case(
 ///
 /// The first-cell height scales about as 1 / `mesh.radial_cells` at fixed grading, and y+ with it.
 pub fn yplus_advice(case: &Case, s: &Summary) -> Option<String> {
-    if case.flow.model != Model::KEpsilon || (30.0..=100.0).contains(&s.yplus_mean) {
+    if case.flow.model != Model::KEpsilon || (30.0..=100.0).contains(&s.yplus_bore_mean) {
         return None;
     }
     let n = case.mesh.radial_cells as f64;
-    let suggested = (n * s.yplus_mean / 50.0).round().max(2.0);
+    let suggested = (n * s.yplus_bore_mean / 50.0).round().max(2.0);
     Some(format!(
-        "port-wall first-cell y+ is {:.1} (mean; min {:.2}, max {:.1}), outside the wall-function range 30-100; \
-         set mesh.radial_cells = {suggested} (now {n}) or change mesh.wall_grading (now {}) to move the mean towards 50",
-        s.yplus_mean, s.yplus_min, s.yplus_max, case.mesh.wall_grading
+        "first-cell y+ on the port bore is {:.1} (area mean; port walls overall: min {:.2}, max {:.1}, mean {:.1}), \
+         outside the wall-function range 30-100; set mesh.radial_cells = {suggested} (now {n}) or change \
+         mesh.wall_grading (now {}) to move the bore mean towards 50",
+        s.yplus_bore_mean, s.yplus_min, s.yplus_max, s.yplus_mean, case.mesh.wall_grading
     ))
 }
 

@@ -33,7 +33,8 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<
 
 /// Writes the cell fields of a solve to `path` (.vtu), in the case's own z direction.
 ///
-/// Fields: `U` (m/s, VTK components (x, y, z) = (u_r, 0, u_z)), `p` (Pa), `p_total` (Pa) and,
+/// Fields: `U` (m/s, VTK components (x, y, z) = (u_r, 0, u_z)), `p` (mean static pressure, Pa),
+/// `p_total` (Pa) and,
 /// with k-epsilon, `k` (m^2/s^2), `epsilon` (m^2/s^3), `nu_t` (m^2/s).
 pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow::Result<()> {
     let mesh = &solved.solver.mesh.mesh;
@@ -60,27 +61,71 @@ pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow:
     let n = mesh.n_cells();
     let mut u = Vec::with_capacity(3 * n);
     let mut p_total = Vec::with_capacity(n);
+    let mut static_p = Vec::with_capacity(n);
     for i in 0..n {
         let (uz, ur) = (flow.u[Z].internal[i], flow.u[R].internal[i]);
         u.extend_from_slice(&[ur, 0.0, sign * uz]);
-        p_total.push(flow.p.internal[i] + 0.5 * density_kg_m3 * (uz * uz + ur * ur));
+        static_p.push(flow.p.internal[i] - flow.static_pressure_offset_cell(density_kg_m3, i));
+        p_total.push(static_p[i] + 0.5 * density_kg_m3 * (uz * uz + ur * ur));
     }
+    let field = |name, components, values| vtu::CellField {
+        name,
+        components,
+        values,
+    };
+    let mut fields = vec![
+        field("U", 3, &u),
+        field("p", 1, &static_p),
+        field("p_total", 1, &p_total),
+    ];
+    let nu_t: Vec<f64>;
+    if let Some(ke) = &solved.solver.turbulence {
+        nu_t = ke.mu_t.iter().map(|m| m / density_kg_m3).collect();
+        fields.push(field("k", 1, &ke.k.internal));
+        fields.push(field("epsilon", 1, &ke.epsilon.internal));
+        fields.push(field("nu_t", 1, &nu_t));
+    }
+    vtu::write_vtu(path, &points, &cells, &fields)?;
+    write_walls(&path.with_file_name(wall_file_name(path)), solved, &points)
+}
+
+/// `fields.vtu` -> `walls.vtu`, `fields-03.vtu` -> `walls-03.vtu`.
+fn wall_file_name(fields_path: &Path) -> String {
+    let stem = fields_path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("fields");
+    format!("{}.vtu", stem.replacen("fields", "walls", 1))
+}
+
+/// Writes the wall faces as lines with their first-cell `yplus` and `port_wall` (1 port wall,
+/// 0 sleeve), in the same (possibly mirrored-back) coordinates as the cell fields.
+fn write_walls(path: &Path, solved: &Solved, points: &[[f64; 2]]) -> anyhow::Result<()> {
+    let mesh = &solved.solver.mesh.mesh;
+    let (faces, yplus) = crate::pipeline::wall_yplus(&solved.solver, &solved.solution);
+    let lines: Vec<[usize; 2]> = faces.iter().map(|&f| mesh.face_points[f]).collect();
+    let port = mesh.patch(geometry::PatchKind::PortWall);
+    let on_port: Vec<f64> = faces
+        .iter()
+        .map(|f| {
+            if port.is_some_and(|p| p.faces().contains(f)) {
+                1.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let fields = [
         vtu::CellField {
-            name: "U",
-            components: 3,
-            values: &u,
+            name: "yplus",
+            components: 1,
+            values: &yplus,
         },
         vtu::CellField {
-            name: "p",
+            name: "port_wall",
             components: 1,
-            values: &flow.p.internal,
-        },
-        vtu::CellField {
-            name: "p_total",
-            components: 1,
-            values: &p_total,
+            values: &on_port,
         },
     ];
-    vtu::write_vtu(path, &points, &cells, &fields)
+    vtu::write_boundary_vtu(path, points, &lines, &fields)
 }

@@ -4,8 +4,8 @@
 //! entries) together with the position of every diagonal, upper and lower coefficient, so each
 //! solve only refills the value array in place. The symbolic factorisation (fill-reducing
 //! ordering and elimination tree) is computed at the first solve and reused for every later one:
-//! sparse Cholesky for the symmetric positive-definite pressure-correction matrix, sparse LU for
-//! the non-symmetric momentum and turbulence matrices.
+//! sparse Cholesky for the symmetric positive-definite pressure-correction matrix (the one in use),
+//! sparse LU for general matrices (kept for checks: momentum and turbulence use BiCGStab-DILU).
 
 use crate::fvmesh::FvMesh;
 use crate::matrix::FvMatrix;

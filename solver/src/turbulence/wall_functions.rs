@@ -103,7 +103,7 @@ mod tests {
     #[test]
     fn wall_values_are_continuous_across_the_sublayer_edge() {
         let w = WallFunction::default();
-        let (rho, mu, k, du) = (1000.0, 1e-3, 0.01, 1.0);
+        let (rho, mu, k, du) = (1000.0, 1e-3, 0.01f64, 1.0);
         let u_star = w.c_mu.powf(0.25) * k.sqrt();
         let y_edge = w.y_star_laminar() * mu / (rho * u_star);
         let below = w.evaluate(k, du, y_edge * (1.0 - 1e-9), rho, mu);

@@ -1,0 +1,116 @@
+//! Measurements on a solution used by the validation cases: profiles along the axis and across
+//! face planes, straight-line fits, and the reference correlations.
+
+use crate::pipeline::Solved;
+use geometry::{PatchKind, R, Z};
+use solver::report;
+
+/// (z, r, p, u_z) of the cells next to the axis, ordered by z.
+pub fn axis_cells(s: &Solved) -> Vec<(f64, f64, f64, f64)> {
+    let m = &s.solver.mesh.mesh;
+    let flow = &s.solution.flow;
+    let Some(axis) = m.patch(PatchKind::Axis) else {
+        return Vec::new();
+    };
+    let mut cells: Vec<_> = axis
+        .faces()
+        .map(|f| {
+            let c = m.owner[f];
+            let x = m.cell_centre[c];
+            (x[Z], x[R], flow.p.internal[c], flow.u[Z].internal[c])
+        })
+        .collect();
+    cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+    cells
+}
+
+/// Least-squares line `y = slope x + intercept` through `points`: (slope, intercept).
+pub fn line_fit(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |a, p| {
+        (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2))
+    });
+    let slope = sxy / sxx;
+    (slope, my - slope * mx)
+}
+
+/// Coefficient of determination of `y ~ model(x)`.
+pub fn r_squared(points: &[(f64, f64)], model: impl Fn(f64) -> f64) -> f64 {
+    let mean = points.iter().map(|p| p.1).sum::<f64>() / points.len() as f64;
+    let ss_res: f64 = points.iter().map(|p| (p.1 - model(p.0)).powi(2)).sum();
+    let ss_tot: f64 = points.iter().map(|p| (p.1 - mean).powi(2)).sum();
+    1.0 - ss_res / ss_tot
+}
+
+/// Least-squares slope dp/dz (Pa/m) of the axis cells with z in [z0, z1].
+pub fn axis_pressure_gradient(s: &Solved, z0: f64, z1: f64) -> anyhow::Result<f64> {
+    let pts: Vec<(f64, f64)> = axis_cells(s)
+        .into_iter()
+        .filter(|c| c.0 >= z0 && c.0 <= z1)
+        .map(|c| (c.0, c.2))
+        .collect();
+    if pts.len() < 3 {
+        anyhow::bail!("fewer than 3 axis cells in [{z0}, {z1}] m");
+    }
+    Ok(line_fit(&pts).0)
+}
+
+/// Mass-weighted total pressure (Pa) on every axial face plane with z in [z0, z1] (m).
+pub fn total_pressure_profile(s: &Solved, rho: f64, z0: f64, z1: f64) -> Vec<(f64, f64)> {
+    let m = &s.solver.mesh;
+    report::axial_face_planes(m)
+        .into_iter()
+        .filter(|z| *z >= z0 && *z <= z1)
+        .filter_map(|z| report::plane_total_pressure(m, &s.solution.flow, rho, z))
+        .collect()
+}
+
+/// Smooth-pipe Darcy friction factor from the Colebrook-White equation
+/// `1/sqrt(f) = -2 log10(2.51 / (Re sqrt(f)))`, solved by fixed-point iteration.
+pub fn colebrook_smooth(re: f64) -> f64 {
+    let mut x = 1.0 / 0.02f64.sqrt();
+    for _ in 0..100 {
+        x = -2.0 * (2.51 * x / re).log10();
+    }
+    1.0 / (x * x)
+}
+
+/// Blasius smooth-pipe friction factor `0.316 Re^-1/4` (Re < 1e5).
+pub fn blasius(re: f64) -> f64 {
+    0.316 * re.powf(-0.25)
+}
+
+/// Rennels (2012) sharp-edged contraction loss on the small-pipe velocity, `beta = d / D`:
+/// `K = 0.0696 (1 - beta^5) lambda^2 + (lambda - 1)^2`,
+/// `lambda = 1 + 0.622 (1 - 0.215 beta^2 - 0.785 beta^5)`.
+pub fn rennels_contraction(beta: f64) -> f64 {
+    let lambda = 1.0 + 0.622 * (1.0 - 0.215 * beta.powi(2) - 0.785 * beta.powi(5));
+    0.0696 * (1.0 - beta.powi(5)) * lambda * lambda + (lambda - 1.0).powi(2)
+}
+
+/// Borda-Carnot sudden-expansion loss on the small-pipe velocity, `sigma = (d / D)^2`.
+pub fn borda_carnot(sigma: f64) -> f64 {
+    (1.0 - sigma).powi(2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colebrook_matches_moody_chart_values() {
+        // Smooth-pipe values read off the Moody chart / Haaland: Re 1e5 -> 0.0180, 1e6 -> 0.0116.
+        assert!((colebrook_smooth(1e5) - 0.0180).abs() < 0.0002);
+        assert!((colebrook_smooth(1e6) - 0.0116).abs() < 0.0002);
+    }
+
+    #[test]
+    fn rennels_gives_the_textbook_half_for_a_large_area_ratio() {
+        // beta -> 0 (a pipe entrance from a large reservoir): 0.0696 * 1.622^2 + 0.622^2 = 0.570.
+        assert!((rennels_contraction(0.0) - 0.5700).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,164 @@
+//! `portdamp validate`: the analytic and published reference cases, each a row of
+//! (case, quantity, computed, reference, relative error, tolerance, pass).
+//!
+//! - [`laminar`]: Hagen-Poiseuille, its observed order of accuracy, developing flow K(inf),
+//!   mass conservation;
+//! - [`turbulent`]: developed turbulent pipe friction against Colebrook and the law of the wall;
+//! - [`fittings`]: sudden expansions (Borda-Carnot) and contractions (Rennels), conical contraction;
+//! - [`ports`]: the seed study's conclusions on the two seed ports, and (full run) the mesh
+//!   refinement study with Richardson extrapolation and the grid-convergence index.
+//!
+//! `--quick` runs every kind of case on coarser meshes and fewer points, in a few minutes.
+
+pub mod fittings;
+pub mod laminar;
+pub mod measure;
+pub mod ports;
+pub mod turbulent;
+
+use serde::Serialize;
+
+/// One validated quantity.
+#[derive(Debug, Clone, Serialize)]
+pub struct Check {
+    /// Case name.
+    pub case: String,
+    /// Quantity compared.
+    pub quantity: String,
+    /// portdamp's value.
+    pub computed: f64,
+    /// The independent reference value.
+    pub reference: f64,
+    /// `(computed - reference) / reference`.
+    pub relative_error: f64,
+    /// Allowed |relative error| (or, for an inequality, the bound it is checked against).
+    pub tolerance: f64,
+    /// Whether the check passed.
+    pub pass: bool,
+    /// Where the reference comes from, or what an inequality means.
+    pub note: String,
+}
+
+impl Check {
+    /// A check `|computed / reference - 1| <= tolerance`.
+    pub fn relative(
+        case: &str,
+        quantity: &str,
+        computed: f64,
+        reference: f64,
+        tolerance: f64,
+        note: &str,
+    ) -> Check {
+        let relative_error = (computed - reference) / reference;
+        Check {
+            case: case.to_string(),
+            quantity: quantity.to_string(),
+            computed,
+            reference,
+            relative_error,
+            tolerance,
+            pass: relative_error.abs() <= tolerance,
+            note: note.to_string(),
+        }
+    }
+
+    /// A check `computed <= bound` (`upper`) or `computed >= bound` (not `upper`).
+    pub fn bound(
+        case: &str,
+        quantity: &str,
+        computed: f64,
+        bound: f64,
+        upper: bool,
+        note: &str,
+    ) -> Check {
+        Check {
+            case: case.to_string(),
+            quantity: quantity.to_string(),
+            computed,
+            reference: bound,
+            relative_error: (computed - bound) / bound,
+            tolerance: 0.0,
+            pass: if upper {
+                computed <= bound
+            } else {
+                computed >= bound
+            },
+            note: note.to_string(),
+        }
+    }
+}
+
+/// `validation.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// True for `--quick`.
+    pub quick: bool,
+    /// All checks.
+    pub checks: Vec<Check>,
+    /// Extra figures (refinement study, convergence of the seed ports).
+    pub notes: Vec<String>,
+    /// Wall-clock seconds.
+    pub wall_seconds: f64,
+}
+
+impl Report {
+    /// True when every check passed.
+    pub fn passed(&self) -> bool {
+        self.checks.iter().all(|c| c.pass)
+    }
+
+    /// The table a user reads.
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "{:<34} {:<34} {:>13} {:>13} {:>10} {:>9}  {}\n",
+            "case", "quantity", "computed", "reference", "rel. err", "tol", "result"
+        );
+        for c in &self.checks {
+            out.push_str(&format!(
+                "{:<34} {:<34} {:>13.5e} {:>13.5e} {:>+10.4} {:>9.3}  {}\n",
+                c.case,
+                c.quantity,
+                c.computed,
+                c.reference,
+                c.relative_error,
+                c.tolerance,
+                if c.pass { "pass" } else { "FAIL" }
+            ));
+        }
+        let failed = self.checks.iter().filter(|c| !c.pass).count();
+        out.push_str(&format!(
+            "{} passed, {} failed\n",
+            self.checks.len() - failed,
+            failed
+        ));
+        out
+    }
+}
+
+/// Runs every validation case (`quick`: coarse and short), reporting progress on stderr.
+pub fn run(quick: bool, verbose: bool) -> anyhow::Result<Report> {
+    let start = std::time::Instant::now();
+    let mut checks = Vec::new();
+    let mut notes = Vec::new();
+    let say = |what: &str| {
+        if verbose {
+            eprintln!("validate: {what}");
+        }
+    };
+    say("laminar pipe cases");
+    checks.extend(laminar::checks(quick)?);
+    say("turbulent pipe friction and law of the wall");
+    checks.extend(turbulent::checks(quick)?);
+    say("sudden expansions and contractions");
+    checks.extend(fittings::checks(quick)?);
+    say("seed ports: sudden versus conical");
+    let (port_checks, port_notes) = ports::checks(quick)?;
+    checks.extend(port_checks);
+    notes.extend(port_notes);
+    Ok(Report {
+        quick,
+        checks,
+        notes,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,153 @@
+//! The seed study's conclusions on the two seed ports (`cases/seed-sudden.toml`,
+//! `cases/seed-conical.toml`): at every velocity the conical port has a lower total-pressure drop
+//! and a lower damping coefficient; the pressure drop grows with the square of the velocity and
+//! c linearly (fits with r^2 > 0.99); every point converges on the default mesh. The full run adds
+//! the refinement study of the sudden port at 0.05 m/s (Richardson extrapolation, GCI).
+
+use super::measure::{line_fit, r_squared};
+use super::Check;
+use crate::case::Case;
+use crate::cases::EMBEDDED;
+use crate::commands::sweep::sweep;
+use crate::pipeline::{self, Summary};
+use dynamics::damping::fit_force_law;
+
+fn seed(i: usize) -> anyhow::Result<Case> {
+    Case::from_toml(EMBEDDED[i].1)
+}
+
+/// Richardson extrapolation of three solutions on meshes refined by `ratio`: (order p, extrapolated
+/// value, fine-grid GCI with safety factor 1.25), after Roache (1998).
+pub fn richardson(coarse: f64, medium: f64, fine: f64, ratio: f64) -> (f64, f64, f64) {
+    let p = ((coarse - medium) / (medium - fine)).abs().ln() / ratio.ln();
+    let extrapolated = fine + (fine - medium) / (ratio.powf(p) - 1.0);
+    let gci = 1.25 * ((fine - medium) / fine).abs() / (ratio.powf(p) - 1.0);
+    (p, extrapolated, gci)
+}
+
+/// The seed-port checks and notes.
+pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
+    let mut out = Vec::new();
+    let mut notes = Vec::new();
+    let mut sudden = seed(0)?;
+    let mut conical = seed(1)?;
+    if quick {
+        for c in [&mut sudden, &mut conical] {
+            c.flow.velocities = vec![0.01, 0.03, 0.1];
+        }
+    }
+    let s: Vec<Summary> = sweep(&sudden, true)?
+        .into_iter()
+        .map(|p| p.summary)
+        .collect();
+    let c: Vec<Summary> = sweep(&conical, true)?
+        .into_iter()
+        .map(|p| p.summary)
+        .collect();
+    for (a, b) in s.iter().zip(&c) {
+        let v = a.velocity_m_s;
+        out.push(Check::bound(
+            &format!("seed ports v = {v} m/s"),
+            "dp_total conical / sudden",
+            b.dp_total_pa / a.dp_total_pa,
+            1.0,
+            true,
+            "conical loses less (study: 2.5x)",
+        ));
+        out.push(Check::bound(
+            &format!("seed ports v = {v} m/s"),
+            "c conical / sudden",
+            b.damping_n_s_m / a.damping_n_s_m,
+            1.0,
+            true,
+            "conical damps less (study: 5x)",
+        ));
+    }
+    for (name, rows) in [("seed sudden", &s), ("seed conical", &c)] {
+        let v: Vec<f64> = rows.iter().map(|r| r.velocity_m_s).collect();
+        let f: Vec<f64> = rows.iter().map(|r| r.force_z_n).collect();
+        let fit = fit_force_law(&v, &f).map_err(|e| anyhow::anyhow!("{e}"))?;
+        out.push(Check::bound(
+            name,
+            "force law fit r^2",
+            fit.r_squared,
+            0.99,
+            false,
+            "F = c_lin v + c_quad v|v|",
+        ));
+        let dp: Vec<(f64, f64)> = rows
+            .iter()
+            .map(|r| (r.velocity_m_s * r.velocity_m_s, r.dp_total_pa))
+            .collect();
+        let a =
+            dp.iter().map(|p| p.0 * p.1).sum::<f64>() / dp.iter().map(|p| p.0 * p.0).sum::<f64>();
+        out.push(Check::bound(
+            name,
+            "dp_total ~ v^2 fit r^2",
+            r_squared(&dp, |x| a * x),
+            0.99,
+            false,
+            "quadratic pressure drop",
+        ));
+        let cv: Vec<(f64, f64)> = rows
+            .iter()
+            .map(|r| (r.velocity_m_s, r.damping_n_s_m))
+            .collect();
+        let (slope, icpt) = line_fit(&cv);
+        out.push(Check::bound(
+            name,
+            "c ~ linear in v fit r^2",
+            r_squared(&cv, |x| slope * x + icpt),
+            0.99,
+            false,
+            "linear damping coefficient",
+        ));
+        let converged = rows.iter().filter(|r| r.converged).count();
+        out.push(Check::bound(
+            name,
+            "points converged (fraction)",
+            converged as f64 / rows.len() as f64,
+            1.0,
+            false,
+            "default mesh, no tuning",
+        ));
+        for r in rows.iter() {
+            notes.push(format!(
+                "{name} v = {} m/s: {} iterations, {:.2} s, convergence {:?}, integral variation {:?}, final residuals {:?}",
+                r.velocity_m_s, r.iterations, r.wall_seconds, r.convergence, r.integral_variation, r.final_residuals
+            ));
+        }
+    }
+    if !quick {
+        let v = 0.05;
+        let mut values = Vec::new();
+        for n in [8, 16, 32] {
+            let mut case = seed(0)?;
+            case.mesh.radial_cells = n;
+            case.solver.max_iterations = 6000;
+            let r = pipeline::solve(&case, v, |_| {})?.summary;
+            notes.push(format!(
+                "refinement sudden v = {v}: radial_cells {n}, {} cells, dp_total {:.6e} Pa, force_z {:.6e} N, converged {} ({:?}), {} iterations",
+                r.cells, r.dp_total_pa, r.force_z_n, r.converged, r.convergence, r.iterations
+            ));
+            values.push((r.dp_total_pa, r.force_z_n));
+        }
+        let (p, ext, gci) = richardson(values[0].0, values[1].0, values[2].0, 2.0);
+        notes.push(format!("refinement sudden v = {v}: dp_total order {p:.2}, Richardson {ext:.6e} Pa, GCI_fine {:.2} %", 100.0 * gci));
+        let (p, ext, gci) = richardson(values[0].1, values[1].1, values[2].1, 2.0);
+        notes.push(format!("refinement sudden v = {v}: force_z order {p:.2}, Richardson {ext:.6e} N, GCI_fine {:.2} %", 100.0 * gci));
+    }
+    Ok((out, notes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::richardson;
+
+    #[test]
+    fn richardson_recovers_a_second_order_sequence() {
+        // f(h) = 1 + h^2 at h = 4, 2, 1: order 2, limit 1.
+        let (p, ext, _) = richardson(17.0, 5.0, 2.0, 2.0);
+        assert!((p - 2.0).abs() < 1e-12 && (ext - 1.0).abs() < 1e-12);
+    }
+}
