@@ -44,6 +44,16 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Overlay the damping tables of several sweep directories (figure E.24) and print their
+    /// dp_total and c ratios to the first; writes compare-*.svg.
+    Compare {
+        /// Sweep output directories (each with a damping.json), the first is the reference.
+        #[arg(required = true, num_args = 1..)]
+        dirs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
     Validate {
@@ -91,6 +101,7 @@ fn main() -> ExitCode {
             }
             Err(e) => Err(e),
         },
+        Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),
     };

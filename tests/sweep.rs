@@ -106,6 +106,24 @@ fn sweep_writes_a_signed_table_and_keeps_unconverged_points() {
             "{svg}"
         );
     }
+    // compare: the sweep against itself has ratio 1 at every velocity.
+    let cmp = out.join("cmp");
+    let o = Command::new(BIN)
+        .args([
+            "compare",
+            out.to_str().unwrap(),
+            out.to_str().unwrap(),
+            "--out",
+            cmp.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(text.matches("1.0000").count(), 6, "{text}");
+    assert!(std::fs::read_to_string(cmp.join("compare-damping.svg"))
+        .unwrap()
+        .contains("<svg"));
     let leftovers: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .filter_map(|e| e.ok())

@@ -181,6 +181,11 @@ impl SimpleSolver {
         self.turbulence = Some(ke);
     }
 
+    /// The pressure-correction matrix of the last iteration (for benchmarks and checks).
+    pub fn correction_matrix(&self) -> &FvMatrix {
+        &self.correction_matrix
+    }
+
     /// The effective viscosity per face, Pa s.
     pub fn mu_face(&self) -> &[f64] {
         &self.mu_face

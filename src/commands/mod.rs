@@ -1,5 +1,6 @@
 //! One module per subcommand, and the mapping from errors to exit codes.
 
+pub mod compare;
 pub mod mesh;
 pub mod run;
 pub mod solve;

@@ -41,6 +41,9 @@ pub fn line_plot(
     };
     let (xa, xb) = pad(x0, x1);
     let (ya, yb) = pad(y0, y1);
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
     let tmp = path.with_extension("svg.tmp");
     {
         let root = SVGBackend::new(&tmp, (800, 560)).into_drawing_area();

@@ -1,0 +1,93 @@
+//! `portdamp compare DIR... [--out DIR]`: overlays the damping tables of several sweeps (the
+//! seed's figure E.24, conical against square-edged) and prints their ratios to the first.
+
+use crate::case::CaseError;
+use crate::output::plots::{line_plot, Series};
+use std::path::{Path, PathBuf};
+
+/// (name, rows of (velocity, dp_total, force, c)) of one sweep directory's `damping.json`.
+fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 4]>)> {
+    let path = dir.join("damping.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| CaseError {
+        key: "DIR".to_string(),
+        value: dir.display().to_string(),
+        allowed: format!("must hold a damping.json written by `portdamp sweep` ({e})"),
+    })?;
+    let json: serde_json::Value = serde_json::from_str(&text)?;
+    let name = json["name"].as_str().unwrap_or("?").to_string();
+    let rows = json["rows"]
+        .as_array()
+        .ok_or_else(|| anyhow::anyhow!("{}: no rows", path.display()))?
+        .iter()
+        .map(|r| {
+            let get = |k: &str| {
+                r[k].as_f64()
+                    .ok_or_else(|| anyhow::anyhow!("{}: row lacks {k}", path.display()))
+            };
+            Ok([
+                get("velocity_m_s")?,
+                get("dp_total_pa")?,
+                get("force_z_n")?,
+                get("damping_n_s_m")?,
+            ])
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok((name, rows))
+}
+
+/// The `compare` subcommand.
+pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
+    let sweeps: Vec<(String, Vec<[f64; 4]>)> = dirs
+        .iter()
+        .map(|d| read_sweep(d))
+        .collect::<anyhow::Result<_>>()?;
+    let series = |i: usize| -> Vec<Series> {
+        sweeps
+            .iter()
+            .map(|(n, rows)| Series {
+                label: n.clone(),
+                points: rows.iter().map(|r| (r[0], r[i])).collect(),
+            })
+            .collect()
+    };
+    let v = "relative velocity x' [m/s]";
+    line_plot(
+        &out.join("compare-damping.svg"),
+        "damping c = F_z / x' (cf. E.24)",
+        v,
+        "c [N s/m]",
+        &series(3),
+    )?;
+    line_plot(
+        &out.join("compare-pressure-drop.svg"),
+        "total-pressure drop (cf. E.8, E.22)",
+        v,
+        "dp_total [Pa]",
+        &series(1),
+    )?;
+    line_plot(
+        &out.join("compare-force.svg"),
+        "axial port force (cf. E.11, E.23)",
+        v,
+        "F_z [N]",
+        &series(2),
+    )?;
+    let (base_name, base) = &sweeps[0];
+    for (name, rows) in sweeps.iter().skip(1) {
+        println!("{name} relative to {base_name}:");
+        println!(
+            "{:>10} {:>16} {:>12}",
+            "v [m/s]", "dp_total ratio", "c ratio"
+        );
+        for r in rows {
+            if let Some(b) = base.iter().find(|b| b[0] == r[0]) {
+                println!("{:>10.4} {:>16.4} {:>12.4}", r[0], r[1] / b[1], r[3] / b[3]);
+            }
+        }
+    }
+    println!(
+        "wrote {}/compare-damping.svg, compare-pressure-drop.svg, compare-force.svg",
+        out.display()
+    );
+    Ok(())
+}
