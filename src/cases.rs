@@ -11,3 +11,6 @@ pub const EMBEDDED: [(&str, &str); 2] = [
         include_str!("../cases/seed-conical.toml"),
     ),
 ];
+
+/// The default job's absorber model: a screen on the hydraulic absorber (3 DOF, appendix C).
+pub const SCREEN_MODEL: &str = include_str!("../cases/screen-absorber.toml");

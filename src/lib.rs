@@ -5,6 +5,7 @@
 pub mod case;
 pub mod cases;
 pub mod commands;
+pub mod frf_case;
 pub mod output;
 pub mod pipeline;
 pub mod progress;

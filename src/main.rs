@@ -54,6 +54,18 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Absorber FRFs (seed appendices A-C): receptances, force transmissibility, modes and the
+    /// isolation notch; with --damping the absorber damper comes from a CFD damping table.
+    Frf {
+        /// Model file (TOML): [model], [frequency], optional [hydraulic], [spring], [damping], [plot].
+        model: PathBuf,
+        /// A damping.csv written by `portdamp sweep` (replaces the absorber damper c).
+        #[arg(long)]
+        damping: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
     Validate {
@@ -101,6 +113,11 @@ fn main() -> ExitCode {
             }
             Err(e) => Err(e),
         },
+        Command::Frf {
+            model,
+            damping,
+            out,
+        } => commands::frf::run(&model, damping.as_deref(), &out),
         Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),

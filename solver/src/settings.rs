@@ -91,7 +91,7 @@ impl Default for SolverSettings {
             coupling: PressureCoupling::Simplec,
             convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,
-            divergence_limit: 1e3,
+            divergence_limit: 1e8,
             plateau_tolerance: 1e-4,
             integral_tolerance: 1e-3,
             settle_window: 300,

@@ -1,6 +1,7 @@
 //! One module per subcommand, and the mapping from errors to exit codes.
 
 pub mod compare;
+pub mod frf;
 pub mod mesh;
 pub mod run;
 pub mod solve;
@@ -14,7 +15,12 @@ use solver::SolverError;
 /// Exit code of a failed command: 2 for bad input, 3 for a diverged solve, 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     for cause in e.chain() {
-        if cause.is::<CaseError>() || cause.is::<GeometryError>() {
+        if cause.is::<CaseError>()
+            || cause.is::<GeometryError>()
+            || cause.is::<dynamics::DynamicsError>()
+            || cause.is::<dynamics::DampingTableError>()
+            || cause.is::<dynamics::SpringTableError>()
+        {
             return 2;
         }
         if let Some(SolverError::Diverged { .. }) = cause.downcast_ref::<SolverError>() {

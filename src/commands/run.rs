@@ -1,27 +1,138 @@
-//! `portdamp run [--out DIR]`: the embedded default job, no case file needed.
+//! `portdamp run [--out DIR]`: the embedded default job, no files needed. It sweeps the two seed
+//! ports (`cases/seed-sudden.toml`, `cases/seed-conical.toml`), feeds each damping table into the
+//! 3-DOF screen-on-absorber model (`cases/screen-absorber.toml`: lever from the port geometry,
+//! measured appendix G spring), and writes both ports' FRFs side by side with a `report.md`.
 
 use crate::case::Case;
-use crate::cases::EMBEDDED;
-use crate::commands::solve::solve_case;
+use crate::cases::{EMBEDDED, SCREEN_MODEL};
+use crate::commands::frf::{plot, print_summary, sweep as frf_sweep};
+use crate::commands::sweep::{report as sweep_report, sweep, write_sweep};
+use crate::frf_case::FrfCase;
+use crate::output::frf::{self as frf_out, FrfSummary};
+use crate::output::table::DampingJson;
+use crate::output::write_atomic;
 use anyhow::Context;
+use dynamics::{DampingTable, FrfSweep, PortDamper};
 use std::path::Path;
 
-/// Solves each embedded seed case at its `flow.velocity`, one output sub-directory per case.
+/// The figures of one port in the default job.
+struct PortResult {
+    name: String,
+    table: DampingJson,
+    frf: FrfSweep,
+    summary: FrfSummary,
+}
+
+/// The `run` subcommand.
 pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
+    let model = FrfCase::from_toml(SCREEN_MODEL, Path::new("."))?;
+    let mut ports = Vec::new();
     for (file, text) in EMBEDDED {
         let case = Case::from_toml(text).with_context(|| format!("embedded case {file}"))?;
         let dir = out.join(&case.name);
-        let solved = solve_case(&case, None, &dir, quiet)?;
-        println!(
-            "{:<10} dp_total {:>12.4} Pa  force_z {:>10.4} N  c {:>10.3} N s/m  ({} iterations, {}) -> {}",
-            case.name,
-            solved.summary.dp_total_pa,
-            solved.summary.force_z_n,
-            solved.summary.damping_n_s_m,
-            solved.summary.iterations,
-            if solved.summary.converged { "converged" } else { "NOT converged" },
-            dir.display()
-        );
+        let points = sweep(&case, quiet)?;
+        let table = write_sweep(&case, &points, &dir)?;
+        sweep_report(&case, &points, &table, &dir);
+        let rows: Vec<_> = points
+            .iter()
+            .filter(|p| p.summary.converged)
+            .map(|p| crate::output::table::damping_row(&p.summary))
+            .collect();
+        let damper = PortDamper::new(DampingTable::new(&rows)?, model.method)?;
+        let system = port_system(&model, &case)?;
+        let frf = frf_sweep(&system, &model, model.spring.as_ref(), Some(&damper))?;
+        let summary = frf_out::write(
+            &out.join(format!("frf-{}", case.name)),
+            &frf,
+            model.model.frequency.force_amplitude_n,
+        )?;
+        print_summary(&format!("{} port", case.name), &summary);
+        ports.push(PortResult {
+            name: case.name.clone(),
+            table,
+            frf,
+            summary,
+        });
     }
+    let runs: Vec<(String, &FrfSweep)> = ports
+        .iter()
+        .map(|p| (format!("{} port", p.name), &p.frf))
+        .collect();
+    plot(out, &runs)?;
+    write_atomic(&out.join("report.md"), report(&model, &ports).as_bytes())?;
+    println!("wrote {}/report.md", out.display());
     Ok(())
+}
+
+/// The screen model with the lever of this port's geometry (m_B = rho A_d L, R/r = A_D / A_d).
+fn port_system(model: &FrfCase, case: &Case) -> anyhow::Result<dynamics::AbsorberSystem> {
+    let port_z = case
+        .outline
+        .port_z
+        .ok_or_else(|| anyhow::anyhow!("{} has no port body", case.name))?;
+    let port = dynamics::HydraulicPort {
+        reservoir_diameter_m: case.inlet_diameter_m,
+        port_diameter_m: case.port_diameter_m,
+        port_length_m: port_z[1] - port_z[0],
+        density_kg_m3: case.fluid.density_kg_m3,
+    };
+    let m = &model.model.model;
+    let base = model.model.system()?;
+    Ok(dynamics::AbsorberSystem::new(
+        base.system(),
+        &m.masses_kg,
+        &m.stiffness_n_m,
+        &m.damping_n_s_m,
+        port.lever()?,
+    )?)
+}
+
+fn report(model: &FrfCase, ports: &[PortResult]) -> String {
+    let f0 = model.model.frequency.force_amplitude_n;
+    let mut r =
+        String::from("# portdamp default job: seed ports in a screen-on-absorber model\n\n");
+    r.push_str(&format!(
+        "3-DOF model of appendix C (`cases/screen-absorber.toml`): screen {} kg, absorber top {} kg, support {} kg; \
+         absorber spring measured (appendix G, 55 Shore A: k(f)(1 + i eta(f))); lever from each port's geometry; \
+         port damper from its CFD damping table (describing-function c_eq = c_lin + 8/(3 pi) c_quad V, \
+         solved self-consistently at each frequency); exciter force F0 = {f0} N on the screen.\n\n",
+        model.model.model.masses_kg[0], model.model.model.masses_kg[1], model.model.model.masses_kg[2]
+    ));
+    r.push_str("Plots: [force into the foundation](force-transmissibility.svg), [screen response](alpha11.svg), \
+                [support response](alpha31.svg); per port: `frf-<port>/frf.csv`, `frf-<port>/summary.json`, \
+                and the CFD sweep in `<port>/` (damping table, [sudden c(v)](sudden/damping.svg), [conical c(v)](conical/damping.svg)).\n\n");
+    r.push_str("| port | c_lin [N s/m] | c_quad [N s^2/m^2] | isolation frequency [Hz] | notch at [Hz] | notch depth abs(F_o/F_0) | spring loss eta k [N/m] | port loss w c [N/m] | notch floor set by |\n|---|---|---|---|---|---|---|---|---|\n");
+    for p in ports {
+        let fa = p
+            .summary
+            .isolation_frequency_hz
+            .map_or("none".to_string(), |f| format!("{f:.3}"));
+        match &p.summary.notch {
+            Some(n) => r.push_str(&format!(
+                "| {} | {:.4e} | {:.4e} | {fa} | {:.3} | {:.4e} | {:.4e} | {:.4e} | {} |\n",
+                p.name,
+                p.table.c_lin_n_s_m,
+                p.table.c_quad_n_s2_m2,
+                n.frequency_hz,
+                n.force_transmissibility,
+                n.spring_loss_n_m,
+                n.damper_loss_n_m,
+                match n.floor {
+                    dynamics::sweep::NotchFloor::Spring => "the spring's loss factor",
+                    dynamics::sweep::NotchFloor::Damper => "the port",
+                }
+            )),
+            None => r.push_str(&format!(
+                "| {} | {:.4e} | {:.4e} | {fa} | no notch found | | | | |\n",
+                p.name, p.table.c_lin_n_s_m, p.table.c_quad_n_s2_m2
+            )),
+        }
+    }
+    r.push('\n');
+    for p in ports {
+        for w in p.summary.warnings.iter().chain(&p.summary.failures) {
+            r.push_str(&format!("- {} port: {w}\n", p.name));
+        }
+    }
+    r
 }

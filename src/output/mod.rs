@@ -1,6 +1,7 @@
 //! Files: JSON summaries, VTU fields and collections. Every file is written atomically
 //! (a temporary file in the same directory, then a rename), so a reader never sees half a file.
 
+pub mod frf;
 pub mod plots;
 pub mod table;
 pub mod vtu;

@@ -1,0 +1,151 @@
+//! The absorber model file of `portdamp frf`: the dynamics crate's `[model]` and `[frequency]`
+//! tables exactly as that crate defines them, plus optional tables read here:
+//!
+//! ```toml
+//! [hydraulic]                      # derive m_B and R/r from the port (replaces [model.absorber])
+//! reservoir_diameter_m = 0.160
+//! port_diameter_m = 0.022
+//! port_length_m = 0.205
+//! density_kg_m3 = 1000.0
+//! [spring]                         # the absorber spring as measured k(f)(1 + i eta(f))
+//! table = "appendix-g"             # or a CSV path (frequency_hz,stiffness_n_m,loss_factor), relative to the model file
+//! [damping]
+//! method = "describing_function"   # "energy_integral" | "seed_lookup": how a CFD table becomes c_eq(V)
+//! [plot]
+//! damping_values_n_s_m = [0.0, 0.01, 0.1]   # absorber dampers overlaid in the plots (linear runs)
+//! ```
+
+use crate::case::CaseError;
+use dynamics::{DampingMethod, HydraulicPort, ModelFile, SpringTable};
+use serde::Deserialize;
+use std::path::Path;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpringSection {
+    table: String,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct DampingSection {
+    #[serde(default)]
+    method: DampingMethod,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct PlotSection {
+    #[serde(default)]
+    damping_values_n_s_m: Vec<f64>,
+}
+
+/// A validated absorber model file.
+#[derive(Debug, Clone)]
+pub struct FrfCase {
+    /// `[model]` and `[frequency]`.
+    pub model: ModelFile,
+    /// `[hydraulic]`, when the absorber is described by its port.
+    pub hydraulic: Option<HydraulicPort>,
+    /// `[spring]`, when the absorber spring is measured.
+    pub spring: Option<SpringTable>,
+    /// How a CFD damping table becomes an equivalent damper.
+    pub method: DampingMethod,
+    /// Absorber dampers to overlay in the plots, N s/m.
+    pub overlay_damping_n_s_m: Vec<f64>,
+}
+
+fn unreadable(key: &str, e: impl std::fmt::Display) -> CaseError {
+    CaseError {
+        key: key.to_string(),
+        value: "(unreadable)".to_string(),
+        allowed: e.to_string().trim().replace('\n', " "),
+    }
+}
+
+impl FrfCase {
+    /// Reads a model file; relative spring paths resolve against its directory.
+    pub fn read(path: &Path) -> anyhow::Result<FrfCase> {
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+            key: "MODEL".to_string(),
+            value: path.display().to_string(),
+            allowed: format!("must be a readable TOML model file ({e})"),
+        })?;
+        Self::from_toml(&text, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parses a model file from text; `dir` resolves relative spring table paths.
+    pub fn from_toml(text: &str, dir: &Path) -> anyhow::Result<FrfCase> {
+        let mut value: toml::Table =
+            toml::from_str(text).map_err(|e| unreadable("model file", e))?;
+        let take = |v: &mut toml::Table, k: &str| v.remove(k);
+        let hydraulic: Option<HydraulicPort> = take(&mut value, "hydraulic")
+            .map(|v| v.try_into().map_err(|e| unreadable("hydraulic", e)))
+            .transpose()?;
+        let spring: Option<SpringSection> = take(&mut value, "spring")
+            .map(|v| v.try_into().map_err(|e| unreadable("spring", e)))
+            .transpose()?;
+        let damping: DampingSection = take(&mut value, "damping")
+            .map(|v| v.try_into().map_err(|e| unreadable("damping", e)))
+            .transpose()?
+            .unwrap_or_default();
+        let plot: PlotSection = take(&mut value, "plot")
+            .map(|v| v.try_into().map_err(|e| unreadable("plot", e)))
+            .transpose()?
+            .unwrap_or_default();
+        let model: ModelFile = toml::Value::Table(value)
+            .try_into()
+            .map_err(|e| unreadable("model file", e))?;
+        model.validate()?;
+        if let Some(h) = &hydraulic {
+            h.validate()?;
+        }
+        let spring = match spring {
+            None => None,
+            Some(s) if s.table == "appendix-g" => Some(SpringTable::appendix_g()),
+            Some(s) => {
+                let p = dir.join(&s.table);
+                let text = std::fs::read_to_string(&p).map_err(|e| CaseError {
+                    key: "spring.table".to_string(),
+                    value: s.table.clone(),
+                    allowed: format!("must be \"appendix-g\" or a readable CSV frequency_hz,stiffness_n_m,loss_factor ({e})"),
+                })?;
+                Some(SpringTable::from_csv(&text)?)
+            }
+        };
+        for (i, &c) in plot.damping_values_n_s_m.iter().enumerate() {
+            if !(c.is_finite() && c >= 0.0) {
+                return Err(CaseError {
+                    key: format!("plot.damping_values_n_s_m[{i}]"),
+                    value: c.to_string(),
+                    allowed: "must be >= 0 N s/m".to_string(),
+                }
+                .into());
+            }
+        }
+        Ok(FrfCase {
+            model,
+            hydraulic,
+            spring,
+            method: damping.method,
+            overlay_damping_n_s_m: plot.damping_values_n_s_m,
+        })
+    }
+
+    /// The absorber system: the model's masses, springs and dampers with the lever of
+    /// `[hydraulic]` if given, else of `[model.absorber]`.
+    pub fn system(&self) -> anyhow::Result<dynamics::AbsorberSystem> {
+        let system = self.model.system()?;
+        let Some(h) = &self.hydraulic else {
+            return Ok(system);
+        };
+        let m = &self.model.model;
+        Ok(dynamics::AbsorberSystem::new(
+            system.system(),
+            &m.masses_kg,
+            &m.stiffness_n_m,
+            &m.damping_n_s_m,
+            h.lever()?,
+        )?)
+    }
+}

@@ -1,0 +1,99 @@
+//! Files of an FRF sweep: `frf.csv`, `summary.json` and log-magnitude plots in the style of the
+//! seed's figures A.3-A.4, B.3-B.5 and C.3-C.6.
+
+use super::{write_atomic, write_json};
+use dynamics::FrfSweep;
+use serde::Serialize;
+use std::path::Path;
+
+/// `summary.json` of an FRF sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrfSummary {
+    /// Undamped natural frequencies, ascending, Hz.
+    pub natural_frequencies_hz: Vec<f64>,
+    /// Isolation (anti-resonance) frequency, Hz, if real.
+    pub isolation_frequency_hz: Option<f64>,
+    /// The notch: frequency, depth |F_o/F_0| and which loss sets its floor.
+    pub notch: Option<dynamics::sweep::Notch>,
+    /// Notch depth |F_o / F_0| at the notch (also inside `notch`), or null.
+    pub notch_depth: Option<f64>,
+    /// Resonance peaks of every |alpha_i1|.
+    pub peaks: Vec<dynamics::sweep::Peak>,
+    /// Frequencies where the self-consistent damper iteration failed.
+    pub failures: Vec<String>,
+    /// Warnings (table ranges, fixed points).
+    pub warnings: Vec<String>,
+    /// Force amplitude F_0, N.
+    pub force_amplitude_n: f64,
+}
+
+/// The summary of `sweep` at force amplitude `f0`.
+pub fn summary(sweep: &FrfSweep, f0: f64) -> FrfSummary {
+    FrfSummary {
+        natural_frequencies_hz: sweep.natural_frequencies_hz.clone(),
+        isolation_frequency_hz: sweep.isolation_frequency_hz,
+        notch: sweep.notch,
+        notch_depth: sweep.notch.map(|n| n.force_transmissibility),
+        peaks: sweep.peaks.clone(),
+        failures: sweep
+            .failures
+            .iter()
+            .map(|f| format!("{} Hz: {}", f.frequency_hz, f.message))
+            .collect(),
+        warnings: sweep.warnings.iter().map(|w| w.to_string()).collect(),
+        force_amplitude_n: f0,
+    }
+}
+
+/// Writes `frf.csv`: frequency, `alpha{i}1_mag` (m/N) and `alpha{i}1_phase_deg` for every DOF,
+/// `force_transmissibility_mag`, and the absorber damper actually used (N s/m) and its velocity
+/// amplitude (m/s).
+pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
+    let n = s.receptance.len();
+    let mut head: Vec<String> = vec!["frequency_hz".to_string()];
+    for i in 1..=n {
+        head.push(format!("alpha{i}1_mag"));
+        head.push(format!("alpha{i}1_phase_deg"));
+    }
+    head.extend([
+        "force_transmissibility_mag".to_string(),
+        "absorber_damping_n_s_m".to_string(),
+        "damper_velocity_amplitude_m_s".to_string(),
+    ]);
+    let mut text = head.join(",");
+    text.push('\n');
+    for (k, f) in s.frequency_hz.iter().enumerate() {
+        let mut row = vec![*f];
+        for r in &s.receptance {
+            row.push(r.magnitude[k]);
+            row.push(r.phase_rad[k].to_degrees());
+        }
+        row.push(s.force_transmissibility.magnitude[k]);
+        row.push(s.absorber_damping_n_s_m.get(k).copied().unwrap_or(0.0));
+        row.push(
+            s.damper_velocity_amplitude_m_s
+                .get(k)
+                .copied()
+                .unwrap_or(0.0),
+        );
+        if row.iter().any(|v| !v.is_finite()) {
+            anyhow::bail!("non-finite FRF value at {f} Hz: {row:?}");
+        }
+        text.push_str(
+            &row.iter()
+                .map(|v| format!("{v:.10e}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        text.push('\n');
+    }
+    write_atomic(path, text.as_bytes())
+}
+
+/// Writes `frf.csv` and `summary.json` of `sweep` into `out`.
+pub fn write(out: &Path, sweep: &FrfSweep, f0: f64) -> anyhow::Result<FrfSummary> {
+    write_csv(&out.join("frf.csv"), sweep)?;
+    let s = summary(sweep, f0);
+    write_json(&out.join("summary.json"), &s)?;
+    Ok(s)
+}

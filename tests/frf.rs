@@ -1,0 +1,193 @@
+//! `portdamp frf` and the default job: the seed figure models reproduce their closed-form notch
+//! and natural frequencies, a CFD table from `portdamp sweep` drives the absorber self-consistently
+//! at every frequency with a notch that fills in as F0 grows, bad model input exits 2, and
+//! `portdamp run` writes both ports' FRFs and report.md.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_portdamp");
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("portdamp-frf-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn case_text(file: &str) -> String {
+    std::fs::read_to_string(format!("{}/cases/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+fn frf(dir: &Path, model: &str, damping: Option<&Path>) -> (i32, String, serde_json::Value) {
+    let path = dir.join("model.toml");
+    std::fs::write(&path, model).unwrap();
+    let out = dir.join("out");
+    let mut cmd = Command::new(BIN);
+    cmd.args([
+        "frf",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    if let Some(d) = damping {
+        cmd.args(["--damping", d.to_str().unwrap()]);
+    }
+    let o = cmd.output().unwrap();
+    let summary = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or(serde_json::Value::Null);
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        summary,
+    )
+}
+
+#[test]
+fn figure_b3_notch_lies_at_one_radian_per_second() {
+    let dir = scratch("b3");
+    let (code, err, s) = frf(&dir, &case_text("fig-b3.toml"), None);
+    assert_eq!(code, 0, "{err}");
+    // B.24: omega_a^2 = k2 / (-mu), mu = m_B (1 - R/r) R/r = -1 -> omega_a = 1 rad/s.
+    let fa = s["isolation_frequency_hz"].as_f64().unwrap();
+    assert!((fa * 2.0 * std::f64::consts::PI - 1.0).abs() < 1e-9, "{fa}");
+    let notch = s["notch"]["frequency_hz"].as_f64().unwrap();
+    let step = (0.5 - 0.01) / 1999.0;
+    assert!((notch - fa).abs() <= step, "notch {notch} vs f_a {fa}");
+    let csv = std::fs::read_to_string(dir.join("out/frf.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "frequency_hz,alpha11_mag,alpha11_phase_deg,alpha21_mag,alpha21_phase_deg,force_transmissibility_mag,absorber_damping_n_s_m,damper_velocity_amplitude_m_s"
+    );
+    assert_eq!(csv.lines().count(), 2001);
+    for svg in ["alpha11.svg", "alpha21.svg", "force-transmissibility.svg"] {
+        assert!(dir.join("out").join(svg).exists(), "{svg}");
+    }
+}
+
+#[test]
+fn figure_a3_frequencies_match_their_closed_forms() {
+    let dir = scratch("a3");
+    let (code, err, s) = frf(&dir, &case_text("fig-a3.toml"), None);
+    assert_eq!(code, 0, "{err}");
+    let two_pi = 2.0 * std::f64::consts::PI;
+    // omega_n = sqrt(k1 / (m1 + m_B (1 - q)^2)) = 0.5 and omega_a = 1 rad/s (figure A.3's caption).
+    let fn_ = s["natural_frequencies_hz"][0].as_f64().unwrap();
+    assert!((fn_ * two_pi - 0.5).abs() < 1e-9, "{fn_}");
+    assert!((s["isolation_frequency_hz"].as_f64().unwrap() * two_pi - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn bad_model_input_exits_2() {
+    let b3 = case_text("fig-b3.toml");
+    let dir = scratch("bad");
+    let spring = dir.join("spring.csv");
+    std::fs::write(
+        &spring,
+        "frequency_hz,stiffness_n_m,loss_factor\n10,3.4e6,0.4\n5,3.0e6,0.3\n",
+    )
+    .unwrap();
+    let cases = [
+        (
+            "mass",
+            b3.replace("masses_kg = [1.0, 1.0]", "masses_kg = [1.0, -1.0]"),
+            "model.masses_kg[1] = -1",
+        ),
+        (
+            "unsorted spring",
+            format!("{b3}\n[spring]\ntable = \"{}\"\n", spring.display()),
+            "spring",
+        ),
+        (
+            "unknown table",
+            format!("{b3}\n[sprung]\ntable = 1\n"),
+            "unknown field",
+        ),
+    ];
+    for (tag, text, needle) in &cases {
+        let (code, err, _) = frf(&dir, text, None);
+        assert_eq!(code, 2, "{tag}: {err}");
+        assert!(err.contains(needle), "{tag}: {err:?} lacks {needle:?}");
+    }
+    let (code, err, _) = frf(&dir, &b3, Some(Path::new("/nonexistent/damping.csv")));
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn cfd_table_drives_the_absorber_and_the_notch_fills_in_with_force() {
+    let dir = scratch("cfd");
+    // A coarse sweep of the seed sudden port covering the model's velocity range.
+    let sweep_case = case_text("seed-sudden.toml").replace(
+        "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
+        "velocities = [0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2]",
+    ) + "\n[mesh]\nradial_cells = 8\n";
+    std::fs::write(dir.join("sweep.toml"), sweep_case).unwrap();
+    let sweep_out = dir.join("sweep");
+    let o = Command::new(BIN)
+        .args([
+            "sweep",
+            dir.join("sweep.toml").to_str().unwrap(),
+            "--quiet",
+            "--out",
+            sweep_out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = sweep_out.join("damping.csv");
+    let mut depth = Vec::new();
+    for f0 in [300.0, 1000.0, 3000.0] {
+        let model = case_text("screen-absorber.toml").replace(
+            "force_amplitude_n = 3000.0",
+            &format!("force_amplitude_n = {f0}"),
+        );
+        let run = scratch(&format!("cfd-{f0}"));
+        let (code, err, s) = frf(&run, &model, Some(&table));
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(
+            s["failures"].as_array().unwrap().len(),
+            0,
+            "the iteration must converge everywhere: {s}"
+        );
+        depth.push(s["notch_depth"].as_f64().unwrap());
+    }
+    assert!(
+        depth[0] < depth[1] && depth[1] < depth[2],
+        "quadratic damping fills the notch as F0 grows: {depth:?}"
+    );
+}
+
+#[test]
+fn default_job_writes_both_ports_and_the_report() {
+    let out = scratch("run");
+    let o = Command::new(BIN)
+        .args(["run", "--quiet", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in [
+        "| sudden |",
+        "| conical |",
+        "isolation frequency",
+        "notch floor set by",
+        "force-transmissibility.svg",
+    ] {
+        assert!(
+            report.contains(needle),
+            "report.md lacks {needle:?}:\n{report}"
+        );
+    }
+    for f in [
+        "sudden/damping.csv",
+        "conical/damping.csv",
+        "frf-sudden/frf.csv",
+        "frf-conical/summary.json",
+        "force-transmissibility.svg",
+        "alpha31.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+}
