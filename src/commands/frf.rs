@@ -49,41 +49,33 @@ pub fn sweep(
 
 /// Log-magnitude plots of every `|alpha_i1|` and of the force transmissibility, one line per run.
 pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
-    let n = runs.first().map_or(0, |r| r.1.receptance.len());
-    let x = "frequency [Hz]";
-    for i in 0..n {
-        let series: Vec<Series> = runs
-            .iter()
+    let curves = |pick: &dyn Fn(&FrfSweep) -> &[f64]| -> Vec<Series> {
+        runs.iter()
             .map(|(label, s)| Series {
                 label: label.clone(),
                 points: s
                     .frequency_hz
                     .iter()
                     .copied()
-                    .zip(s.receptance[i].magnitude.iter().copied())
+                    .zip(pick(s).iter().copied())
                     .collect(),
             })
-            .collect();
+            .collect()
+    };
+    let n = runs.first().map_or(0, |r| r.1.receptance.len());
+    let x = "frequency [Hz]";
+    for i in 0..n {
+        let title = format!("response of mass {} to F_1: |alpha_{}1|", i + 1, i + 1);
+        let series = curves(&|s: &FrfSweep| s.receptance[i].magnitude.as_slice());
         log_plot(
             &out.join(format!("alpha{}1.svg", i + 1)),
-            &format!("response of mass {} to F_1: |alpha_{}1|", i + 1, i + 1),
+            &title,
             x,
             "|alpha| [m/N]",
             &series,
         )?;
     }
-    let series: Vec<Series> = runs
-        .iter()
-        .map(|(label, s)| Series {
-            label: label.clone(),
-            points: s
-                .frequency_hz
-                .iter()
-                .copied()
-                .zip(s.force_transmissibility.magnitude.iter().copied())
-                .collect(),
-        })
-        .collect();
+    let series = curves(&|s: &FrfSweep| s.force_transmissibility.magnitude.as_slice());
     log_plot(
         &out.join("force-transmissibility.svg"),
         "force into the foundation |F_o / F_0|",
@@ -138,7 +130,11 @@ pub fn run(model: &Path, damping: Option<&Path>, out: &Path) -> anyhow::Result<(
         )?;
         overlays.push((format!("c = {c} N s/m"), s));
     }
-    let mut runs: Vec<(String, &FrfSweep)> = vec![(label.clone(), &main)];
+    // The model's own damper is plotted unless the overlays already show linear dampers instead.
+    let mut runs: Vec<(String, &FrfSweep)> = Vec::new();
+    if damper.is_some() || overlays.is_empty() {
+        runs.push((label.clone(), &main));
+    }
     runs.extend(overlays.iter().map(|(l, s)| (l.clone(), s)));
     plot(out, &runs)?;
     print_summary(&label, &summary);

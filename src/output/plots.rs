@@ -1,6 +1,9 @@
-//! SVG plots of a damping sweep in the style of the seed's figures E.8-E.12 (pressure drops,
-//! axial force and damping against relative velocity) and the overlay of several sweeps (E.24).
+//! SVG plots: a sweep in the style of the seed's figures E.8-E.12 (pressure drops, axial force and
+//! damping against relative velocity), the overlay of several sweeps (E.24), and FRF magnitudes on
+//! a logarithmic axis (A.3-A.4, B.3-B.5, C.3-C.6). Each file is drawn into a temporary sibling and
+//! renamed into place.
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -14,6 +17,51 @@ pub struct Series {
 
 const COLOURS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
 
+/// [x_min, x_max, y_min, y_max] of the points kept by `keep`; an error when there are none or one
+/// is not finite.
+fn bounds(
+    title: &str,
+    series: &[Series],
+    keep: impl Fn(&(f64, f64)) -> bool,
+) -> anyhow::Result<[f64; 4]> {
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|p| keep(p))
+        .collect();
+    if all.is_empty() || all.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
+        anyhow::bail!("plot {title}: no points or a non-finite point");
+    }
+    Ok(all.iter().fold(
+        [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| [b[0].min(p.0), b[1].max(p.0), b[2].min(p.1), b[3].max(p.1)],
+    ))
+}
+
+/// Draws on an 800x560 white SVG canvas in a temporary sibling of `path`, then renames it.
+fn atomic_svg(
+    path: &Path,
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("svg.tmp");
+    {
+        let root = SVGBackend::new(&tmp, (800, 560)).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+    }
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
+
 /// Writes an SVG line plot with markers of `series` to `path`.
 pub fn line_plot(
     path: &Path,
@@ -22,33 +70,15 @@ pub fn line_plot(
     y_label: &str,
     series: &[Series],
 ) -> anyhow::Result<()> {
-    let all: Vec<(f64, f64)> = series
-        .iter()
-        .flat_map(|s| s.points.iter().copied())
-        .collect();
-    if all.is_empty() || all.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
-        anyhow::bail!("plot {title}: no points or a non-finite point");
-    }
-    let (x0, x1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.0), a.1.max(p.0))
-    });
-    let (y0, y1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.1), a.1.max(p.1))
-    });
+    let [x0, x1, y0, y1] = bounds(title, series, |_| true)?;
     let pad = |lo: f64, hi: f64| {
         let span = (hi - lo).abs().max(1e-12 * hi.abs().max(1.0));
         (lo.min(0.0).min(lo - 0.05 * span), hi + 0.05 * span)
     };
     let (xa, xb) = pad(x0, x1);
     let (ya, yb) = pad(y0, y1);
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension("svg.tmp");
-    {
-        let root = SVGBackend::new(&tmp, (800, 560)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
+    atomic_svg(path, |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
@@ -77,13 +107,12 @@ pub fn line_plot(
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()?;
-        root.present()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+        Ok(())
+    })
 }
 
-/// Writes an SVG plot with a logarithmic y axis (FRF magnitudes) of `series` to `path`.
+/// Writes an SVG plot with a logarithmic y axis (FRF magnitudes) of `series` to `path`; points
+/// with y <= 0 are left out.
 pub fn log_plot(
     path: &Path,
     title: &str,
@@ -91,28 +120,9 @@ pub fn log_plot(
     y_label: &str,
     series: &[Series],
 ) -> anyhow::Result<()> {
-    let all: Vec<(f64, f64)> = series
-        .iter()
-        .flat_map(|s| s.points.iter().copied())
-        .filter(|p| p.1 > 0.0)
-        .collect();
-    if all.is_empty() || all.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
-        anyhow::bail!("plot {title}: no positive points or a non-finite point");
-    }
-    let (x0, x1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.0), a.1.max(p.0))
-    });
-    let (y0, y1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.1), a.1.max(p.1))
-    });
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension("svg.tmp");
-    {
-        let root = SVGBackend::new(&tmp, (800, 560)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
+    let [x0, x1, y0, y1] = bounds(title, series, |p| p.1 > 0.0)?;
+    atomic_svg(path, |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
@@ -139,8 +149,6 @@ pub fn log_plot(
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()?;
-        root.present()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+        Ok(())
+    })
 }

@@ -114,14 +114,7 @@ pub fn write_csv(path: &Path, summaries: &[Summary]) -> anyhow::Result<()> {
     text.push('\n');
     for s in summaries {
         let r = damping_row(s);
-        let values = [
-            r.velocity_m_s,
-            r.dp_inlet_pa,
-            r.dp_outlet_pa,
-            r.dp_total_pa,
-            r.force_z_n,
-            r.damping_n_s_m,
-        ];
+        let values = r.values();
         if values.iter().any(|v| !v.is_finite()) {
             anyhow::bail!(
                 "non-finite value in the damping row at {} m/s: {values:?}",

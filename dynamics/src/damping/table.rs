@@ -45,6 +45,20 @@ pub struct DampingRow {
     pub converged: bool,
 }
 
+impl DampingRow {
+    /// The six numeric columns in CSV order (all but `converged`).
+    pub fn values(&self) -> [f64; 6] {
+        [
+            self.velocity_m_s,
+            self.dp_inlet_pa,
+            self.dp_outlet_pa,
+            self.dp_total_pa,
+            self.force_z_n,
+            self.damping_n_s_m,
+        ]
+    }
+}
+
 /// A row left out because its CFD run did not converge.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SkippedRow {
@@ -163,15 +177,7 @@ impl DampingTable {
 }
 
 fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
-    let values = [
-        r.velocity_m_s,
-        r.dp_inlet_pa,
-        r.dp_outlet_pa,
-        r.dp_total_pa,
-        r.force_z_n,
-        r.damping_n_s_m,
-    ];
-    for (value, column) in values.into_iter().zip(COLUMNS) {
+    for (value, column) in r.values().into_iter().zip(COLUMNS) {
         if !value.is_finite() {
             return Err(DampingTableError::NotFinite { row, column, value });
         }
