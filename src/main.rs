@@ -66,6 +66,20 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Write the same case for OpenFOAM v1912 simpleFoam (wedge polyMesh, 0/, constant/, system/).
+    ExportOpenfoam {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// Relative velocity in m/s, overriding flow.velocity.
+        #[arg(long, allow_negative_numbers = true)]
+        velocity: Option<f64>,
+        /// Output directory: the OpenFOAM case.
+        #[arg(long)]
+        out: PathBuf,
+        /// simpleFoam iterations (endTime).
+        #[arg(long, default_value_t = 5000)]
+        iterations: usize,
+    },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
     Validate {
@@ -118,6 +132,12 @@ fn main() -> ExitCode {
             damping,
             out,
         } => commands::frf::run(&model, damping.as_deref(), &out),
+        Command::ExportOpenfoam {
+            case,
+            velocity,
+            out,
+            iterations,
+        } => commands::export_openfoam::run(&case, velocity, &out, iterations),
         Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),

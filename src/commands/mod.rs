@@ -1,6 +1,7 @@
 //! One module per subcommand, and the mapping from errors to exit codes.
 
 pub mod compare;
+pub mod export_openfoam;
 pub mod frf;
 pub mod mesh;
 pub mod run;

@@ -1,0 +1,40 @@
+//! `portdamp export-openfoam CASE [--velocity V] --out DIR`: the same problem as an OpenFOAM v1912
+//! case (wedge polyMesh, 0/, constant/, system/ with matching function objects).
+
+use crate::commands::solve::read_case;
+use crate::output::openfoam;
+use std::path::Path;
+
+/// The `export-openfoam` subcommand.
+pub fn run(
+    case_path: &Path,
+    velocity: Option<f64>,
+    out: &Path,
+    iterations: usize,
+) -> anyhow::Result<()> {
+    let case = read_case(case_path)?;
+    let v = match velocity.or(case.flow.velocity) {
+        Some(v) => crate::case::check_velocity("--velocity", v)?,
+        None => {
+            return Err(crate::case::CaseError {
+                key: "flow.velocity".to_string(),
+                value: "(missing)".to_string(),
+                allowed: "give flow.velocity or --velocity, in m/s, non-zero".to_string(),
+            }
+            .into())
+        }
+    };
+    let poly = openfoam::export(&case, v, out, iterations)?;
+    println!(
+        "wrote an OpenFOAM case to {}: {} cells, {} points, {} faces ({} internal), wedge {} deg; run: \
+         (cd {} && checkMesh && simpleFoam)",
+        out.display(),
+        poly.cells,
+        poly.points.len(),
+        poly.faces.len(),
+        poly.neighbour.len(),
+        openfoam::WEDGE_DEG,
+        out.display()
+    );
+    Ok(())
+}
