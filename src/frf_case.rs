@@ -2,7 +2,7 @@
 //! tables exactly as that crate defines them, plus optional tables read here:
 //!
 //! ```toml
-//! [hydraulic]                      # derive m_B and R/r from the port (replaces [model.absorber])
+//! [hydraulic]                      # derive m_B and R/r from the port (replaces [model.absorber], which may then be left out)
 //! reservoir_diameter_m = 0.160
 //! port_diameter_m = 0.022
 //! port_length_m = 0.205
@@ -93,6 +93,18 @@ impl FrfCase {
             .map(|v| v.try_into().map_err(|e| unreadable("plot", e)))
             .transpose()?
             .unwrap_or_default();
+        // With [hydraulic], [model.absorber] may be left out: it is the lever the port implies.
+        if let (Some(h), Some(toml::Value::Table(m))) = (&hydraulic, value.get_mut("model")) {
+            if !m.contains_key("absorber") {
+                h.validate()?;
+                let mut a = toml::Table::new();
+                a.insert("mass_kg".into(), toml::Value::Float(h.port_fluid_mass_kg()));
+                a.insert("inertia_kg_m2".into(), toml::Value::Float(0.0));
+                a.insert("ratio".into(), toml::Value::Float(h.area_ratio()));
+                a.insert("r_m".into(), toml::Value::Float(1.0));
+                m.insert("absorber".into(), toml::Value::Table(a));
+            }
+        }
         let model: ModelFile = toml::Value::Table(value)
             .try_into()
             .map_err(|e| unreadable("model file", e))?;

@@ -59,12 +59,46 @@ fn figure_b3_notch_lies_at_one_radian_per_second() {
     let csv = std::fs::read_to_string(dir.join("out/frf.csv")).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
-        "frequency_hz,alpha11_mag,alpha11_phase_deg,alpha21_mag,alpha21_phase_deg,force_transmissibility_mag,absorber_damping_n_s_m,damper_velocity_amplitude_m_s"
+        "frequency_hz,alpha11_mag,alpha11_phase_deg,alpha21_mag,alpha21_phase_deg,force_transmissibility_mag,force_transmissibility_phase_deg,absorber_damping_n_s_m,damper_velocity_amplitude_m_s"
     );
     assert_eq!(csv.lines().count(), 2001);
     for svg in ["alpha11.svg", "alpha21.svg", "force-transmissibility.svg"] {
         assert!(dir.join("out").join(svg).exists(), "{svg}");
     }
+}
+
+#[test]
+fn figure_c3_writes_the_displacement_transmissibilities_and_mode_shapes() {
+    let dir = scratch("c3");
+    let (code, err, s) = frf(&dir, &case_text("fig-c3.toml"), None);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(dir.join("out/frf.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
+    let (a11, a21, a31, t31, t32) = (
+        col("alpha11_mag"),
+        col("alpha21_mag"),
+        col("alpha31_mag"),
+        col("T31_mag"),
+        col("T32_mag"),
+    );
+    for line in csv.lines().skip(1).step_by(97) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(
+            (v[t31] - v[a31] / v[a11]).abs() <= 1e-9 * v[t31],
+            "C.22 T31 = |X3/X1|"
+        );
+        assert!(
+            (v[t32] - v[a31] / v[a21]).abs() <= 1e-9 * v[t32],
+            "C.22 T32 = |X3/X2|"
+        );
+    }
+    assert_eq!(s["mode_shapes"].as_array().unwrap().len(), 3);
+    assert!(dir.join("out/T31.svg").exists() && dir.join("out/T32.svg").exists());
 }
 
 #[test]
@@ -190,4 +224,16 @@ fn default_job_writes_both_ports_and_the_report() {
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
+}
+
+#[test]
+fn shipped_spring_table_is_the_built_in_appendix_g_data() {
+    let model = case_text("screen-absorber.toml");
+    let csv = format!("{}/cases/spring-55-shore-a.csv", env!("CARGO_MANIFEST_DIR"));
+    let from_file = model.replace("table = \"appendix-g\"", &format!("table = \"{csv}\""));
+    let (code_a, err_a, a) = frf(&scratch("spring-a"), &model, None);
+    let (code_b, err_b, b) = frf(&scratch("spring-b"), &from_file, None);
+    assert!(code_a == 0 && code_b == 0, "{err_a} {err_b}");
+    assert_eq!(a["isolation_frequency_hz"], b["isolation_frequency_hz"]);
+    assert_eq!(a["notch"], b["notch"]);
 }

@@ -40,3 +40,38 @@ fn reverse_flow_of_a_symmetric_port_flips_every_sign() {
     assert!(rel(rev.dp_total_pa, -fwd.dp_total_pa).abs() < 1e-9);
     assert!(rel(rev.damping_n_s_m, fwd.damping_n_s_m).abs() < 1e-9);
 }
+
+#[test]
+fn reverse_flow_of_an_asymmetric_port_equals_the_mirrored_port_forward() {
+    // Sudden inlet + conical outlet at -v is the conical inlet + sudden outlet at +v, mirrored.
+    let cone = geometry::PortEnd::Cone {
+        half_angle_deg: 30.0,
+        mouth_diameter_m: 0.066,
+    };
+    let sudden = geometry::PortEnd::Sudden;
+    let mut a = case("port-laminar.toml");
+    a.outline = geometry::Outline::port(0.16, 0.022, 0.205, 0.0027, 0.0027, sudden, cone).unwrap();
+    let mut b = a.clone();
+    b.outline = geometry::Outline::port(0.16, 0.022, 0.205, 0.0027, 0.0027, cone, sudden).unwrap();
+    let v = a.flow.velocity.unwrap();
+    let rev = pipeline::solve(&a, -v, |_| {}).unwrap().summary;
+    let fwd = pipeline::solve(&b, v, |_| {}).unwrap().summary;
+    assert!(
+        rel(rev.force_z_n, -fwd.force_z_n).abs() < 1e-6,
+        "{} vs {}",
+        rev.force_z_n,
+        fwd.force_z_n
+    );
+    assert!(rel(rev.dp_total_pa, -fwd.dp_total_pa).abs() < 1e-6);
+    // The case's inlet-side loss under reverse flow is the mirrored port's outlet-side loss.
+    assert!(
+        rel(rev.dp_inlet_pa, -fwd.dp_outlet_pa).abs() < 1e-6
+            && rel(rev.dp_outlet_pa, -fwd.dp_inlet_pa).abs() < 1e-6
+    );
+    // And the port is direction dependent: forward flow through a differs.
+    let a_fwd = pipeline::solve(&a, v, |_| {}).unwrap().summary;
+    assert!(
+        rel(a_fwd.force_z_n, fwd.force_z_n).abs() > 0.01,
+        "an asymmetric port loses differently each way"
+    );
+}

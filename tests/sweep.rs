@@ -198,3 +198,27 @@ fn bad_sweep_input_exits_2() {
         assert!(!out.join("damping.csv").exists());
     }
 }
+
+#[test]
+fn a_diverged_point_is_reported_and_the_others_are_still_written() {
+    // Steady laminar flow at Re_port 5.8e5 has no converged state: that point diverges.
+    let text = seed()
+        .replace(
+            "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
+            "velocities = [0.0002, 0.5]",
+        )
+        .replace("model = \"k-epsilon\"", "model = \"laminar\"")
+        + "\n[mesh]\nradial_cells = 8\n[solver]\nmax_iterations = 300\n";
+    let (code, _stdout, stderr, out) = run("diverged", &text);
+    assert_eq!(code, 3, "{stderr}");
+    assert!(
+        stderr.contains("0.5 m/s") && stderr.contains("diverged"),
+        "{stderr}"
+    );
+    let csv =
+        std::fs::read_to_string(out.join("damping.csv")).expect("the table of the other points");
+    assert_eq!(csv.lines().count(), 2, "{csv}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("damping.json")).unwrap()).unwrap();
+    assert_eq!(json["failed_velocities_m_s"], serde_json::json!([0.5]));
+}

@@ -88,6 +88,9 @@ pub struct BlockMesh {
 
 const FRACTION_TOL: f64 = 1e-9;
 
+/// Largest mesh the mesher builds (an axisymmetric port needs far fewer; 2e6 cells is ~2 GiB of solver state).
+pub const MAX_CELLS: usize = 2_000_000;
+
 struct Column {
     z: [f64; 2],
     top: [f64; 2],
@@ -223,6 +226,40 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
         n.max(controls.min_block_cells)
     };
     let h_z = controls.aspect_ratio * h_r;
+    // Refuse meshes too large to be meant (and to fit in memory) before allocating them.
+    let roots: Vec<Vec<usize>> = block_of
+        .iter()
+        .map(|bs| bs.iter().map(|&b| find(&mut parent, b)).collect())
+        .collect();
+    let estimate: f64 = cols
+        .iter()
+        .enumerate()
+        .map(|(c, col)| {
+            let n_z = ((col.z[1] - col.z[0]) / h_z)
+                .ceil()
+                .max(controls.min_block_cells as f64);
+            let n_r: f64 = (0..col.fractions.len() - 1)
+                .map(|k| {
+                    (chain_thickness[roots[c][k]] / h_r)
+                        .ceil()
+                        .max(controls.min_block_cells as f64)
+                })
+                .sum();
+            n_z * n_r
+        })
+        .sum();
+    if estimate > MAX_CELLS as f64 {
+        return Err(GeometryError::range(
+            "mesh",
+            format!(
+                "{estimate:.3e} cells (radial_cells = {}, aspect_ratio = {})",
+                controls.radial_cells, controls.aspect_ratio
+            ),
+            &format!(
+                "at most {MAX_CELLS} cells: lower mesh.radial_cells or raise mesh.aspect_ratio"
+            ),
+        ));
+    }
 
     let mut points: Vec<[f64; 2]> = Vec::new();
     let mut cells: Vec<[usize; 4]> = Vec::new();

@@ -70,6 +70,23 @@ impl Outline {
         }
     }
 
+    /// The length of bore (radius `r_min`) with the fluid inertia of the whole port body,
+    /// `L_eq = int A_bore / A(z) dz = sum_segments r_min^2 dz / (r_a r_b)` over the wall segments
+    /// inside the port body (exact for straight cones; steps add nothing). For a straight bore it
+    /// is the port length; cones make it shorter. m; `None` without a port body.
+    pub fn bore_equivalent_length(&self) -> Option<f64> {
+        let [z0, z1] = self.port_z?;
+        let r_min = self.r_min();
+        let mut l = 0.0;
+        for s in self.top.windows(2) {
+            let (a, b) = (s[0], s[1]);
+            if a[0] >= z0 && b[0] <= z1 && b[0] > a[0] {
+                l += r_min * r_min * (b[0] - a[0]) / (a[1] * b[1]);
+            }
+        }
+        Some(l)
+    }
+
     /// Smallest wall radius, m (the port bore for a port).
     pub fn r_min(&self) -> f64 {
         self.top.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min)
@@ -395,6 +412,27 @@ mod tests {
             vec![Sleeve, PortWall, PortWall, PortWall, Sleeve]
         );
         assert!((o.z_max() - (0.205 + 0.0054)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn equivalent_bore_length_of_cones_follows_from_the_area_integral() {
+        let sudden = Outline::port(
+            0.16,
+            0.022,
+            0.205,
+            0.0027,
+            0.0027,
+            PortEnd::Sudden,
+            PortEnd::Sudden,
+        )
+        .unwrap();
+        assert!((sudden.bore_equivalent_length().unwrap() - 0.205).abs() < 1e-15);
+        // A cone from r_b to r_m over L_c: int r_b^2 / r(z)^2 dz = L_c r_b / r_m (here 11/33).
+        let o =
+            Outline::port(0.16, 0.022, 0.205, 0.0027, 0.0027, seed_cone(), seed_cone()).unwrap();
+        let lc = 0.022 / 30f64.to_radians().tan();
+        let expected = (0.205 - 2.0 * lc) + 2.0 * lc * 11.0 / 33.0;
+        assert!((o.bore_equivalent_length().unwrap() - expected).abs() < 1e-12);
     }
 
     #[test]

@@ -75,6 +75,35 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
             &series,
         )?;
     }
+    if n == 3 {
+        // C.22 with the force on mass 1 (figures C.3 and C.4).
+        for (name, j, title) in [
+            ("T31", 0, "T_31 = |X_3 / X_1|"),
+            ("T32", 1, "T_32 = |X_3 / X_2|"),
+        ] {
+            let series: Vec<Series> = runs
+                .iter()
+                .map(|(label, s)| Series {
+                    label: label.clone(),
+                    points: (0..s.frequency_hz.len())
+                        .map(|k| {
+                            (
+                                s.frequency_hz[k],
+                                s.receptance[2].magnitude[k] / s.receptance[j].magnitude[k],
+                            )
+                        })
+                        .collect(),
+                })
+                .collect();
+            log_plot(
+                &out.join(format!("{name}.svg")),
+                &format!("displacement transmissibility {title}"),
+                x,
+                name,
+                &series,
+            )?;
+        }
+    }
     let series = curves(&|s: &FrfSweep| s.force_transmissibility.magnitude.as_slice());
     log_plot(
         &out.join("force-transmissibility.svg"),
@@ -83,6 +112,20 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
         "|F_o / F_0|",
         &series,
     )
+}
+
+/// Undamped mode shapes of `system`, one list per mode, scaled to a largest component of 1.
+pub fn mode_shapes(system: &AbsorberSystem) -> anyhow::Result<Vec<Vec<f64>>> {
+    let modes = dynamics::normal_modes(&system.model()?)?;
+    Ok((0..modes.shapes.ncols())
+        .map(|j| {
+            let col: Vec<f64> = modes.shapes.column(j).iter().copied().collect();
+            let big = col
+                .iter()
+                .fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m });
+            col.iter().map(|v| v / big).collect()
+        })
+        .collect())
 }
 
 /// Prints the figures of a sweep.
@@ -114,7 +157,12 @@ pub fn run(model: &Path, damping: Option<&Path>, out: &Path) -> anyhow::Result<(
     let system = case.system()?;
     let damper = damping.map(|p| load_damper(p, case.method)).transpose()?;
     let main = sweep(&system, &case, case.spring.as_ref(), damper.as_ref())?;
-    let summary = frf_out::write(out, &main, case.model.frequency.force_amplitude_n)?;
+    let summary = frf_out::write(
+        out,
+        &main,
+        case.model.frequency.force_amplitude_n,
+        mode_shapes(&system)?,
+    )?;
     let element = system.system().absorber_element();
     let label = match &damper {
         Some(_) => "CFD damping table".to_string(),

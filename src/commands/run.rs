@@ -5,7 +5,7 @@
 
 use crate::case::Case;
 use crate::cases::{EMBEDDED, SCREEN_MODEL};
-use crate::commands::frf::{plot, print_summary, sweep as frf_sweep};
+use crate::commands::frf::{mode_shapes, plot, print_summary, sweep as frf_sweep};
 use crate::commands::sweep::{report as sweep_report, sweep, write_sweep};
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
@@ -30,8 +30,12 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
     for (file, text) in EMBEDDED {
         let case = Case::from_toml(text).with_context(|| format!("embedded case {file}"))?;
         let dir = out.join(&case.name);
-        let points = sweep(&case, quiet)?;
-        let table = write_sweep(&case, &points, &dir)?;
+        let result = sweep(&case, quiet)?;
+        if !result.failed.is_empty() {
+            return Err(result.into_error().expect("failures present"));
+        }
+        let points = result.points;
+        let table = write_sweep(&case, &points, &[], &dir)?;
         sweep_report(&case, &points, &table, &dir);
         let rows: Vec<_> = points
             .iter()
@@ -45,6 +49,7 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
             &out.join(format!("frf-{}", case.name)),
             &frf,
             model.model.frequency.force_amplitude_n,
+            mode_shapes(&system)?,
         )?;
         print_summary(&format!("{} port", case.name), &summary);
         ports.push(PortResult {
@@ -64,16 +69,18 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The screen model with the lever of this port's geometry (m_B = rho A_d L, R/r = A_D / A_d).
+/// The screen model with the lever of this port's geometry: the port fluid's inertia is that of a
+/// bore of the equivalent length `L_eq = int A_d / A(z) dz` (cones hold more fluid but move it
+/// slower), so `m_B = rho A_d L_eq` and `R/r = A_D / A_d`.
 fn port_system(model: &FrfCase, case: &Case) -> anyhow::Result<dynamics::AbsorberSystem> {
-    let port_z = case
+    let length = case
         .outline
-        .port_z
+        .bore_equivalent_length()
         .ok_or_else(|| anyhow::anyhow!("{} has no port body", case.name))?;
     let port = dynamics::HydraulicPort {
         reservoir_diameter_m: case.inlet_diameter_m,
         port_diameter_m: case.port_diameter_m,
-        port_length_m: port_z[1] - port_z[0],
+        port_length_m: length,
         density_kg_m3: case.fluid.density_kg_m3,
     };
     let m = &model.model.model;

@@ -66,13 +66,26 @@ pub fn yplus_advice(case: &Case, s: &Summary) -> Option<String> {
         return None;
     }
     let n = case.mesh.radial_cells as f64;
-    let suggested = (n * s.yplus_bore_mean / 50.0).round().max(2.0);
-    Some(format!(
+    let head = format!(
         "first-cell y+ on the port bore is {:.1} (area mean; port walls overall: min {:.2}, max {:.1}, mean {:.1}), \
-         outside the wall-function range 30-100; set mesh.radial_cells = {suggested} (now {n}) or change \
-         mesh.wall_grading (now {}) to move the bore mean towards 50",
-        s.yplus_bore_mean, s.yplus_min, s.yplus_max, s.yplus_mean, case.mesh.wall_grading
-    ))
+         outside the wall-function range 30-100",
+        s.yplus_bore_mean, s.yplus_min, s.yplus_max, s.yplus_mean
+    );
+    // At fixed grading the first cell scales as 1 / radial_cells; fewer than MIN_BORE_CELLS across
+    // the bore cannot resolve the bore profile, so the advice stops there.
+    const MIN_BORE_CELLS: f64 = 8.0;
+    let suggested = (n * s.yplus_bore_mean / 50.0).round();
+    Some(if suggested >= MIN_BORE_CELLS {
+        format!("{head}; set mesh.radial_cells = {suggested} (now {n}) to move it towards 50")
+    } else if case.mesh.wall_grading > 1.0 {
+        format!(
+            "{head}; mesh.wall_grading = 1 (now {}) makes the first cell thicker; even so y+ of 30 needs fewer than \
+             {MIN_BORE_CELLS} cells across the bore at this velocity: the wall functions are used outside their range here",
+            case.mesh.wall_grading
+        )
+    } else {
+        format!("{head}; y+ of 30 would need fewer than {MIN_BORE_CELLS} cells across the bore at this velocity: the wall functions are used outside their range here")
+    })
 }
 
 /// The `solve` subcommand.

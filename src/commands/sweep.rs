@@ -12,8 +12,29 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::path::Path;
 
+/// The outcome of a sweep: the points that produced a solution (converged or not), in velocity
+/// order, and the points whose solve failed (diverged) with their errors.
+pub struct SweepResult {
+    /// Solved points, converged or not.
+    pub points: Vec<Solved>,
+    /// (velocity in m/s, error) of every point that produced no solution.
+    pub failed: Vec<(f64, anyhow::Error)>,
+}
+
+impl SweepResult {
+    /// The first failure as an error (its chain keeps the exit code), when there is one.
+    pub fn into_error(self) -> Option<anyhow::Error> {
+        let n = self.failed.len();
+        self.failed.into_iter().next().map(|(v, e)| {
+            e.context(format!(
+                "{n} sweep point(s) failed, the first at {v} m/s; the table holds the others"
+            ))
+        })
+    }
+}
+
 /// Solves every velocity of the case in parallel; returns the point results in velocity order.
-pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<Vec<Solved>> {
+pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<SweepResult> {
     let velocities = &case.flow.velocities;
     if velocities.is_empty() {
         return Err(CaseError {
@@ -77,7 +98,17 @@ pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<Vec<Solved>> {
         })
         .collect();
     overall.finish();
-    results.into_iter().collect()
+    let mut out = SweepResult {
+        points: Vec::new(),
+        failed: Vec::new(),
+    };
+    for (v, r) in velocities.iter().zip(results) {
+        match r {
+            Ok(s) => out.points.push(s),
+            Err(e) => out.failed.push((*v, e)),
+        }
+    }
+    Ok(out)
 }
 
 fn console_is_terminal() -> bool {
@@ -85,14 +116,17 @@ fn console_is_terminal() -> bool {
     std::io::stderr().is_terminal()
 }
 
-/// Writes the table, the fields of every point, the collection and the plots into `out`.
+/// Writes the table, the fields of every point, the collection and the plots into `out`;
+/// `failed` lists the velocities (m/s) whose solve produced no solution.
 pub fn write_sweep(
     case: &Case,
     points: &[Solved],
+    failed: &[f64],
     out: &Path,
 ) -> anyhow::Result<table::DampingJson> {
     let summaries: Vec<Summary> = points.iter().map(|p| p.summary.clone()).collect();
-    let json = table::damping_json(&summaries, case.fluid.density_kg_m3)?;
+    let mut json = table::damping_json(&summaries, case.fluid.density_kg_m3)?;
+    json.failed_velocities_m_s = failed.to_vec();
     let mut entries = Vec::new();
     for (i, p) in points.iter().enumerate() {
         let file = format!("fields-{i:02}.vtu");
@@ -144,10 +178,22 @@ pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
 /// The `sweep` subcommand.
 pub fn run(case_path: &Path, out: &Path, quiet: bool) -> anyhow::Result<()> {
     let case = read_case(case_path)?;
-    let points = sweep(&case, quiet)?;
-    let json = write_sweep(&case, &points, out)?;
-    report(&case, &points, &json, out);
-    Ok(())
+    let result = sweep(&case, quiet)?;
+    let failed: Vec<f64> = result.failed.iter().map(|f| f.0).collect();
+    for (v, e) in &result.failed {
+        eprintln!("error: sweep point v = {v} m/s produced no solution and is not in damping.csv (listed in damping.json): {e:#}");
+    }
+    if result.points.is_empty() {
+        return Err(result
+            .into_error()
+            .unwrap_or_else(|| anyhow::anyhow!("no sweep point produced a solution")));
+    }
+    let json = write_sweep(&case, &result.points, &failed, out)?;
+    report(&case, &result.points, &json, out);
+    match result.into_error() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
 }
 
 /// Prints the table and flags unconverged points and y+ outside 30-100.

@@ -25,6 +25,9 @@ pub struct FrfSummary {
     pub warnings: Vec<String>,
     /// Force amplitude F_0, N.
     pub force_amplitude_n: f64,
+    /// Undamped mode shapes (one list per mode, in natural-frequency order, scaled to a largest
+    /// component of 1) of the system with its nominal springs.
+    pub mode_shapes: Vec<Vec<f64>>,
 }
 
 /// The summary of `sweep` at force amplitude `f0`.
@@ -42,11 +45,13 @@ pub fn summary(sweep: &FrfSweep, f0: f64) -> FrfSummary {
             .collect(),
         warnings: sweep.warnings.iter().map(|w| w.to_string()).collect(),
         force_amplitude_n: f0,
+        mode_shapes: Vec::new(),
     }
 }
 
 /// Writes `frf.csv`: frequency, `alpha{i}1_mag` (m/N) and `alpha{i}1_phase_deg` for every DOF,
-/// `force_transmissibility_mag`, and the absorber damper actually used (N s/m) and its velocity
+/// for 3 DOF the displacement transmissibilities `T31_mag`, `T32_mag` (C.22),
+/// `force_transmissibility_mag` and `_phase_deg`, and the absorber damper actually used (N s/m) and its velocity
 /// amplitude (m/s).
 pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
     let n = s.receptance.len();
@@ -55,8 +60,13 @@ pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
         head.push(format!("alpha{i}1_mag"));
         head.push(format!("alpha{i}1_phase_deg"));
     }
+    let three = n == 3;
+    if three {
+        head.extend(["T31_mag".to_string(), "T32_mag".to_string()]);
+    }
     head.extend([
         "force_transmissibility_mag".to_string(),
+        "force_transmissibility_phase_deg".to_string(),
         "absorber_damping_n_s_m".to_string(),
         "damper_velocity_amplitude_m_s".to_string(),
     ]);
@@ -68,7 +78,14 @@ pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
             row.push(r.magnitude[k]);
             row.push(r.phase_rad[k].to_degrees());
         }
+        if three {
+            // C.22 with the force on mass 1: T_31 = |X_3 / X_1|, T_32 = |X_3 / X_2|.
+            let m = |i: usize| s.receptance[i].magnitude[k];
+            row.push(m(2) / m(0));
+            row.push(m(2) / m(1));
+        }
         row.push(s.force_transmissibility.magnitude[k]);
+        row.push(s.force_transmissibility.phase_rad[k].to_degrees());
         row.push(s.absorber_damping_n_s_m.get(k).copied().unwrap_or(0.0));
         row.push(
             s.damper_velocity_amplitude_m_s
@@ -90,10 +107,16 @@ pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
     write_atomic(path, text.as_bytes())
 }
 
-/// Writes `frf.csv` and `summary.json` of `sweep` into `out`.
-pub fn write(out: &Path, sweep: &FrfSweep, f0: f64) -> anyhow::Result<FrfSummary> {
+/// Writes `frf.csv` and `summary.json` of `sweep` into `out`, with the system's `mode_shapes`.
+pub fn write(
+    out: &Path,
+    sweep: &FrfSweep,
+    f0: f64,
+    mode_shapes: Vec<Vec<f64>>,
+) -> anyhow::Result<FrfSummary> {
     write_csv(&out.join("frf.csv"), sweep)?;
-    let s = summary(sweep, f0);
+    let mut s = summary(sweep, f0);
+    s.mode_shapes = mode_shapes;
     write_json(&out.join("summary.json"), &s)?;
     Ok(s)
 }

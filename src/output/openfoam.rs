@@ -191,21 +191,17 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
     let [k_in, eps_in] = crate::pipeline::inlet_turbulence_of(case, u);
     let sleeve_u = if case.flow.sleeve_moving { u } else { 0.0 };
     let piston = case.flow.outlet == OutletKind::Piston;
-    let field = |name: &str,
-                 class: &str,
-                 dims: &str,
-                 internal: &str,
-                 bcs: &[(&str, String)]|
-     -> String {
-        let mut b = format!(
+    let field =
+        |name: &str, class: &str, dims: &str, internal: &str, bcs: &[(&str, String)]| -> String {
+            let mut b = format!(
             "dimensions      {dims};\n\ninternalField   uniform {internal};\n\nboundaryField\n{{\n"
         );
-        for (patch, bc) in bcs {
-            b.push_str(&format!("    {patch}\n    {{\n{bc}    }}\n"));
-        }
-        b.push_str("}\n");
-        foam_file(class, "0", name, &b)
-    };
+            for (patch, bc) in bcs {
+                b.push_str(&format!("    {patch}\n    {{\n{bc}    }}\n"));
+            }
+            b.push_str("}\n");
+            foam_file(class, "0", name, &b)
+        };
     let fixed = |value: &str| {
         format!("        type            fixedValue;\n        value           uniform {value};\n")
     };

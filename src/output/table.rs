@@ -48,6 +48,8 @@ pub struct DampingJson {
     pub fit_rows: usize,
     /// Rows whose solve did not converge (kept in the table, marked `converged = false`).
     pub unconverged_velocities_m_s: Vec<f64>,
+    /// Velocities whose solve diverged and produced no solution (not in the CSV: no finite values).
+    pub failed_velocities_m_s: Vec<f64>,
     /// All rows, in velocity order.
     pub rows: Vec<JsonRow>,
 }
@@ -104,6 +106,7 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
             .filter(|s| !s.converged)
             .map(|s| s.velocity_m_s)
             .collect(),
+        failed_velocities_m_s: Vec::new(),
         rows,
     })
 }

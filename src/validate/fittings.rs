@@ -101,7 +101,7 @@ pub fn checks(quick: bool) -> anyhow::Result<Vec<Check>> {
         // Expansion: 30 d of small pipe, then 30 D of large pipe.
         let name = format!("sudden expansion sigma {label}");
         let (k, ok) = sudden_expansion(sigma, re, None)?;
-        anyhow::ensure!(ok, "{name} did not converge");
+        out.push(Check::converged(&name, ok));
         out.push(Check::relative(
             &name,
             "loss coefficient K",
@@ -122,7 +122,7 @@ pub fn checks(quick: bool) -> anyhow::Result<Vec<Check>> {
             [8.0 * big_d, 18.0 * big_d],
             [l1 + 20.0 * d, l1 + 38.0 * d],
         )?;
-        anyhow::ensure!(ok, "{} did not converge", case.name);
+        out.push(Check::converged(&case.name, ok));
         out.push(Check::relative(
             &case.name,
             "loss coefficient K",
@@ -143,7 +143,7 @@ pub fn checks(quick: bool) -> anyhow::Result<Vec<Check>> {
             [8.0 * big_d, l1 - lc - 2.0 * big_d],
             [l1 + 20.0 * d, l1 + 38.0 * d],
         )?;
-        anyhow::ensure!(ok, "{} did not converge", case.name);
+        out.push(Check::converged(&case.name, ok));
         out.push(Check::bound(
             &case.name,
             "K_cone / K_sharp",

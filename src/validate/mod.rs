@@ -62,6 +62,18 @@ impl Check {
         }
     }
 
+    /// A check that a solve converged: a failed one is a FAIL row, not an abort of the suite.
+    pub fn converged(case: &str, ok: bool) -> Check {
+        Check::bound(
+            case,
+            "solve converged (1 = yes)",
+            if ok { 1.0 } else { 0.0 },
+            1.0,
+            false,
+            "residuals or settled integrals",
+        )
+    }
+
     /// A check `computed <= bound` (`upper`) or `computed >= bound` (not `upper`).
     pub fn bound(
         case: &str,
@@ -76,7 +88,11 @@ impl Check {
             quantity: quantity.to_string(),
             computed,
             reference: bound,
-            relative_error: (computed - bound) / bound,
+            relative_error: if bound != 0.0 {
+                (computed - bound) / bound
+            } else {
+                computed - bound
+            },
             tolerance: 0.0,
             pass: if upper {
                 computed <= bound

@@ -36,14 +36,21 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
             c.flow.velocities = vec![0.01, 0.03, 0.1];
         }
     }
-    let s: Vec<Summary> = sweep(&sudden, true)?
-        .into_iter()
-        .map(|p| p.summary)
-        .collect();
-    let c: Vec<Summary> = sweep(&conical, true)?
-        .into_iter()
-        .map(|p| p.summary)
-        .collect();
+    let mut points = |case: &Case| -> anyhow::Result<Vec<Summary>> {
+        let r = sweep(case, true)?;
+        let name = format!("seed {}", case.name);
+        out.push(Check::bound(
+            &name,
+            "points that diverged",
+            r.failed.len() as f64,
+            0.0,
+            true,
+            "every point yields a solution",
+        ));
+        Ok(r.points.into_iter().map(|p| p.summary).collect())
+    };
+    let s = points(&sudden)?;
+    let c = points(&conical)?;
     for (a, b) in s.iter().zip(&c) {
         let v = a.velocity_m_s;
         out.push(Check::bound(

@@ -91,11 +91,9 @@ pub fn checks(quick: bool) -> anyhow::Result<Vec<Check>> {
         let case = pipe_case(re, length_d, 50.0)?;
         let u = case.flow.velocity.unwrap_or(1.0);
         let s = pipeline::solve(&case, u, |_| {})?;
-        anyhow::ensure!(
-            s.summary.converged,
-            "turbulent pipe at Re {re} did not converge"
-        );
+
         let name = format!("turbulent pipe Re {re:.0}");
+        out.push(Check::converged(&name, s.summary.converged));
         let f = friction_factor(&s, u, length_d * D)?;
         out.push(Check::relative(
             &name,
