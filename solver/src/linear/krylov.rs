@@ -23,10 +23,13 @@ pub struct KrylovControls {
 }
 
 impl Default for KrylovControls {
+    /// Per outer iteration a reduction by 100 is enough: 1e-3 spent a quarter of a k-epsilon run
+    /// in BiCGStab; 0.1 (OpenFOAM's usual U setting) cut the seed port's solve by a third but added
+    /// 10-14 % outer iterations to the laminar benchmark; 0.01 keeps those and most of the gain.
     fn default() -> Self {
         KrylovControls {
             tolerance: 1e-14,
-            relative_tolerance: 1e-3,
+            relative_tolerance: 0.01,
             max_iterations: 500,
         }
     }

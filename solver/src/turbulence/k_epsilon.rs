@@ -155,6 +155,7 @@ impl KEpsilon {
     fn update_wall_functions(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2]) {
         let g = &mesh.mesh;
         let ni = mesh.n_internal();
+        let y_lam = self.wall.y_star_laminar();
         self.wall_values = self
             .walls
             .iter()
@@ -167,7 +168,8 @@ impl KEpsilon {
                 ];
                 let dn = du[Z] * n[Z] + du[R] * n[R];
                 let du_t = (du[Z] - dn * n[Z]).hypot(du[R] - dn * n[R]);
-                self.wall.evaluate(
+                self.wall.evaluate_with_edge(
+                    y_lam,
                     self.k.internal[w.cell],
                     du_t,
                     w.y_m,

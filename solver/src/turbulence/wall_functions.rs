@@ -70,10 +70,24 @@ impl WallFunction {
     /// Wall values for a cell with turbulence energy `k` (m^2/s^2) and tangential speed relative
     /// to the wall `du_t` (m/s), at distance `y` (m), density `rho` and viscosity `mu`.
     pub fn evaluate(&self, k: f64, du_t: f64, y: f64, rho: f64, mu: f64) -> WallValues {
+        self.evaluate_with_edge(self.y_star_laminar(), k, du_t, y, rho, mu)
+    }
+
+    /// [`WallFunction::evaluate`] with the sublayer edge `y_star_lam` computed once by the caller
+    /// (it is a 50-step fixed point: per wall face and iteration it cost 7 % of a k-epsilon run).
+    pub fn evaluate_with_edge(
+        &self,
+        y_star_lam: f64,
+        k: f64,
+        du_t: f64,
+        y: f64,
+        rho: f64,
+        mu: f64,
+    ) -> WallValues {
         let nu = mu / rho;
         let u_star = self.c_mu.powf(0.25) * k.max(0.0).sqrt();
         let y_star = u_star * y / nu;
-        let mu_wall = if y_star > self.y_star_laminar() {
+        let mu_wall = if y_star > y_star_lam {
             mu * y_star * self.kappa / (self.e * y_star).ln()
         } else {
             mu
