@@ -15,6 +15,22 @@ use crate::simple::Flow;
 use geometry::{PatchKind, R, Z};
 use std::f64::consts::PI;
 
+/// `sum w_f q_f / sum w_f` over the faces of `kind`, with `q` and `w` given per face and boundary
+/// index (`f`, `f - n_internal`); `None` without the patch.
+fn patch_mean(
+    mesh: &FvMesh,
+    kind: PatchKind,
+    q: impl Fn(usize, usize) -> f64,
+    w: impl Fn(usize) -> f64,
+) -> Option<f64> {
+    let patch = mesh.mesh.patch(kind)?;
+    let ni = mesh.n_internal();
+    let (sum, weight) = patch
+        .faces()
+        .fold((0.0, 0.0), |(s, t), f| (s + w(f) * q(f, f - ni), t + w(f)));
+    Some(sum / weight)
+}
+
 /// Area-averaged mean static pressure on the faces of `kind`, Pa (turbulent: `p - 2/3 rho k`).
 pub fn area_averaged_pressure(
     mesh: &FvMesh,
@@ -22,15 +38,8 @@ pub fn area_averaged_pressure(
     rho: f64,
     kind: PatchKind,
 ) -> Option<f64> {
-    let g = &mesh.mesh;
-    let patch = g.patch(kind)?;
-    let ni = mesh.n_internal();
-    let (mut pa, mut a) = (0.0, 0.0);
-    for f in patch.faces() {
-        pa += (flow.p.boundary[f - ni] - flow.static_pressure_offset(rho, f - ni)) * g.face_area[f];
-        a += g.face_area[f];
-    }
-    Some(pa / a)
+    let q = |_f: usize, b: usize| flow.p.boundary[b] - flow.static_pressure_offset(rho, b);
+    patch_mean(mesh, kind, q, |f| mesh.mesh.face_area[f])
 }
 
 /// Mass-flow-weighted total pressure `p + rho |u|^2 / 2` on the faces of `kind`, Pa.
@@ -40,19 +49,11 @@ pub fn mass_weighted_total_pressure(
     rho: f64,
     kind: PatchKind,
 ) -> Option<f64> {
-    let g = &mesh.mesh;
-    let patch = g.patch(kind)?;
-    let ni = mesh.n_internal();
-    let (mut pm, mut m) = (0.0, 0.0);
-    for f in patch.faces() {
-        let b = f - ni;
+    let q = |_f: usize, b: usize| {
         let (uz, ur) = (flow.u[Z].boundary[b], flow.u[R].boundary[b]);
-        let p0 = flow.p.boundary[b] - flow.static_pressure_offset(rho, b)
-            + 0.5 * rho * (uz * uz + ur * ur);
-        pm += p0 * flow.phi[f].abs();
-        m += flow.phi[f].abs();
-    }
-    Some(pm / m)
+        flow.p.boundary[b] - flow.static_pressure_offset(rho, b) + 0.5 * rho * (uz * uz + ur * ur)
+    };
+    patch_mean(mesh, kind, q, |f| flow.phi[f].abs())
 }
 
 /// Axial force of the fluid on the faces of `kind` over the full circle, N: (pressure, viscous).

@@ -72,13 +72,7 @@ pub fn fit_force_law(
             }
         }
     }
-    let mut speeds: Vec<f64> = velocity_m_s[..n]
-        .iter()
-        .map(|v| v.abs())
-        .filter(|&s| s > 0.0)
-        .collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
+    let speeds = crate::damping::table::distinct_speeds(velocity_m_s[..n].iter().copied());
     if speeds.len() < 2 {
         return Err(DampingTableError::TooFewRows { rows: speeds.len() });
     }

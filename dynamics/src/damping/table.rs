@@ -107,13 +107,7 @@ impl DampingTable {
             }
         }
         let sorted: Vec<DampingRow> = order.iter().map(|&i| rows[i]).collect();
-        let mut speeds: Vec<f64> = sorted
-            .iter()
-            .map(|r| r.velocity_m_s.abs())
-            .filter(|&s| s > 0.0)
-            .collect();
-        speeds.sort_by(f64::total_cmp);
-        speeds.dedup();
+        let speeds = distinct_speeds(sorted.iter().map(|r| r.velocity_m_s));
         if speeds.len() < 2 {
             return Err(DampingTableError::TooFewRows { rows: speeds.len() });
         }
@@ -174,6 +168,14 @@ impl DampingTable {
     pub(crate) fn branches(&self) -> [&Branch; 2] {
         [&self.forward, &self.reverse]
     }
+}
+
+/// The distinct non-zero speeds `|v|` of `velocities`, ascending.
+pub(crate) fn distinct_speeds(velocities: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut speeds: Vec<f64> = velocities.map(f64::abs).filter(|&s| s > 0.0).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    speeds
 }
 
 fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
