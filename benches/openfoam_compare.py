@@ -45,8 +45,15 @@ def simplefoam(case, v, out, iterations, rho):
         a = re.search(r"weightedAverage\(inlet\) of total\(p\) = (\S+)", st)
         b = re.search(r"weightedAverage\(outlet\) of total\(p\) = (\S+)", st)
         f = re.search(r"Sum of forces\s+Total\s+: \((\S+) (\S+) (\S+)\)", st)
+        # simpleFoam's p holds 2/3 k (the momentum equation takes only dev(R)); portdamp's plane
+        # pressures subtract it, so the same is done here with the mass-weighted k of each plane.
+        ki = re.search(r"weightedAverage\(inlet\) of k = (\S+)", st)
+        ko = re.search(r"weightedAverage\(outlet\) of k = (\S+)", st)
         if a and b and f:
             p0i, p0o, fz = float(a.group(1)), float(b.group(1)), float(f.group(3))
+            if ki and ko:
+                p0i -= 2.0 / 3.0 * float(ki.group(1))
+                p0o -= 2.0 / 3.0 * float(ko.group(1))
     final = p_in[-1]
     settled = len(p_in) - 1
     while settled > 0 and abs(p_in[settled - 1] - final) <= 0.005 * abs(final):

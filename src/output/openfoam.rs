@@ -320,14 +320,16 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
     )?;
     let sys = dir.join("system");
     let sector = 360.0 / WEDGE_DEG;
+    // k on the planes lets a comparison subtract 2/3 k from p as portdamp's plane pressures do.
+    let k_field = if turbulent { " k" } else { "" };
     let control = format!(
         "application     simpleFoam;\nstartFrom       startTime;\nstartTime       0;\nstopAt          endTime;\nendTime         {max_iterations};\ndeltaT          1;\nwriteControl    timeStep;\nwriteInterval   {max_iterations};\npurgeWrite      1;\nwriteFormat     ascii;\nwritePrecision  10;\nrunTimeModifiable false;\n\n\
 // Full-circle values are the wedge values times 360 / {WEDGE_DEG} = {sector}; pressures are kinematic (times rho = {rho} for Pa).\n\
 functions\n{{\n\
-    pInlet\n    {{\n        type            surfaceFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n        writeControl    timeStep;\n        writeInterval   1;\n        log             true;\n        writeFields     false;\n        regionType      patch;\n        name            inlet;\n        operation       areaAverage;\n        fields          (p);\n    }}\n\
+    pInlet\n    {{\n        type            surfaceFieldValue;\n        libs            (\"libfieldFunctionObjects.so\");\n        writeControl    timeStep;\n        writeInterval   1;\n        log             true;\n        writeFields     false;\n        regionType      patch;\n        name            inlet;\n        operation       areaAverage;\n        fields          (p{k_field});\n    }}\n\
     pOutlet\n    {{\n        $pInlet;\n        name            outlet;\n    }}\n\
     totalPressure\n    {{\n        type            pressure;\n        libs            (\"libfieldFunctionObjects.so\");\n        mode            total;\n        rho             rhoInf;\n        rhoInf          1;\n        pRef            0;\n        writeControl    timeStep;\n        writeInterval   {max_iterations};\n    }}\n\
-    p0Inlet\n    {{\n        $pInlet;\n        operation       weightedAverage;\n        weightField     phi;\n        fields          (total(p));\n    }}\n\
+    p0Inlet\n    {{\n        $pInlet;\n        operation       weightedAverage;\n        weightField     phi;\n        fields          (total(p){k_field});\n    }}\n\
     p0Outlet\n    {{\n        $p0Inlet;\n        name            outlet;\n    }}\n\
     portForce\n    {{\n        type            forces;\n        libs            (\"libforces.so\");\n        writeControl    timeStep;\n        writeInterval   1;\n        log             true;\n        patches         (port_wall);\n        rho             rhoInf;\n        rhoInf          {rho};\n        CofR            (0 0 0);\n    }}\n{}\
 }}\n",

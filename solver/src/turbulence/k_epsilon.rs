@@ -132,24 +132,32 @@ impl KEpsilon {
     /// Effective viscosity `mu + mu_t` per cell and per face (walls: the wall-function `mu_w`), Pa s.
     pub fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
         let mu = fluid.viscosity_pa_s;
+        let cell: Vec<f64> = self.mu_t.iter().map(|t| mu + t).collect();
+        let face = self.face_mu_t(mesh, fluid).iter().map(|t| mu + t).collect();
+        (cell, face)
+    }
+
+    /// Turbulent viscosity on every face, Pa s: interpolated inside, `rho C_mu k^2 / eps` of the
+    /// boundary values on boundary faces (at a fixed-value inlet that is the incoming stream's,
+    /// not the first cell's, as OpenFOAM's `calculated` nut), `mu_w - mu` on wall-function faces.
+    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
         let rho = fluid.density_kg_m3;
         let g = &mesh.mesh;
         let ni = mesh.n_internal();
-        let cell: Vec<f64> = self.mu_t.iter().map(|t| mu + t).collect();
         let mut face: Vec<f64> = (0..g.n_faces())
             .map(|f| {
                 if f < ni {
-                    mesh.interpolate(f, cell[g.owner[f]], cell[g.neighbour[f]])
+                    mesh.interpolate(f, self.mu_t[g.owner[f]], self.mu_t[g.neighbour[f]])
                 } else {
                     let (k, e) = (self.k.boundary[f - ni], self.epsilon.boundary[f - ni]);
-                    mu + rho * self.constants.c_mu * k * k / e.max(self.floors[1])
+                    rho * self.constants.c_mu * k * k / e.max(self.floors[1])
                 }
             })
             .collect();
         for (w, v) in self.walls.iter().zip(&self.wall_values) {
-            face[w.face] = v.mu_wall;
+            face[w.face] = v.mu_wall - fluid.viscosity_pa_s;
         }
-        (cell, face)
+        face
     }
 
     fn update_wall_functions(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2]) {
@@ -229,24 +237,14 @@ impl KEpsilon {
         for &(cell, gw, _) in &wall_cells {
             production[cell] = gw;
         }
-        // Diffusivity mu + mu_t / sigma on faces (boundary faces: the owner's mu_t).
-        let face_visc = |sigma: f64, mu_t: &[f64]| -> Vec<f64> {
-            let ni = mesh.n_internal();
-            (0..g.n_faces())
-                .map(|f| {
-                    let t = if f < ni {
-                        mesh.interpolate(f, mu_t[g.owner[f]], mu_t[g.neighbour[f]])
-                    } else {
-                        mu_t[g.owner[f]]
-                    };
-                    mu + t / sigma
-                })
-                .collect()
-        };
+        // Diffusivity mu + mu_t / sigma on faces, with the same face mu_t as the momentum equation.
+        let mu_t_face = self.face_mu_t(mesh, fluid);
+        let face_visc =
+            |sigma: f64| -> Vec<f64> { mu_t_face.iter().map(|t| mu + t / sigma).collect() };
         let controls = KrylovControls::default();
         // Dissipation.
         let grad_e = green_gauss(mesh, &self.epsilon);
-        let gamma_e = face_visc(c.sigma_eps, &self.mu_t);
+        let gamma_e = face_visc(c.sigma_eps);
         let m = &mut self.matrix;
         m.clear();
         convection(mesh, phi, &self.epsilon, &grad_e, scheme, m);
@@ -272,7 +270,7 @@ impl KEpsilon {
         self.epsilon.update_boundary(mesh);
         // Turbulence kinetic energy.
         let grad_k = green_gauss(mesh, &self.k);
-        let gamma_k = face_visc(c.sigma_k, &self.mu_t);
+        let gamma_k = face_visc(c.sigma_k);
         let m = &mut self.matrix;
         m.clear();
         convection(mesh, phi, &self.k, &grad_k, scheme, m);
