@@ -13,7 +13,7 @@ Needs: cargo build --release; Debian's openfoam (v1912) with /usr/share/openfoam
 import argparse, json, os, re, subprocess, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(ROOT, "target", "release", "portdamp")
+BIN = os.environ.get("PORTDAMP_BIN", os.path.join(ROOT, "target", "release", "portdamp"))
 BASHRC = "/usr/share/openfoam/etc/bashrc"
 WEDGE_TO_FULL = 360.0 / 5.0
 

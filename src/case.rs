@@ -512,6 +512,7 @@ fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
     unit("solver.relax_u", s.relax_u)?;
     unit("solver.relax_p", s.relax_p)?;
     unit("solver.relax_turbulence", s.relax_turbulence)?;
+    unit("solver.relax_turbulence_start", s.relax_turbulence_start)?;
     if s.max_iterations == 0 {
         return Err(bad("solver.max_iterations", 0, "must be >= 1"));
     }

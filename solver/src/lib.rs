@@ -29,6 +29,7 @@ pub mod linear;
 pub mod matrix;
 pub mod momentum;
 pub mod monitor;
+pub mod potential;
 pub mod pressure;
 pub mod report;
 pub mod settings;

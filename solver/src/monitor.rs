@@ -44,9 +44,9 @@ impl IntegralMonitor {
         }
     }
 
-    /// The two integrals of `flow`: mass-weighted total-pressure drop (Pa) and axial port-wall force (N).
+    /// The two integrals of `flow`: signed-flux-weighted total-pressure drop (Pa) and axial port-wall force (N).
     pub fn integrals(mesh: &FvMesh, flow: &Flow, rho: f64, mu_face: &[f64]) -> [f64; 2] {
-        let p0 = |k| report::mass_weighted_total_pressure(mesh, flow, rho, k).unwrap_or(0.0);
+        let p0 = |k| report::flux_weighted_total_pressure(mesh, flow, rho, k).unwrap_or(0.0);
         let (fp, fv) = report::wall_force_z(mesh, flow, mu_face, PatchKind::PortWall);
         [p0(PatchKind::Inlet) - p0(PatchKind::Outlet), fp + fv]
     }

@@ -5,7 +5,11 @@
 //! forces use `p` as solved.
 //!
 //! All totals are over the full circle (a factor `2 pi` on the per-radian sums). Static pressure
-//! on a plane is area-averaged; total pressure `p + rho |u|^2 / 2` is mass-flow weighted. The
+//! on a plane is area-averaged; total pressure `p + rho |u|^2 / 2` is weighted by the *signed* face
+//! mass flux, `sum phi_f p0_f / sum phi_f`: the mechanical-energy flux through the plane per unit
+//! mass flow, so a plane with backflow (the jet leaving a diffuser) counts the returning fluid with
+//! its sign, as an energy balance must (and as OpenFOAM's `weightedAverage` with `weightField phi`
+//! does). Weighting by `|phi|` would count backflow as outflow. The
 //! force on a wall patch is what the fluid exerts on it: pressure `p_f S_f` (S out of the fluid)
 //! plus the viscous traction, taken from the wall-normal gradient of the tangential velocity
 //! (the normal viscous stress vanishes at a no-slip wall by continuity).
@@ -42,8 +46,8 @@ pub fn area_averaged_pressure(
     patch_mean(mesh, kind, q, |f| mesh.mesh.face_area[f])
 }
 
-/// Mass-flow-weighted total pressure `p + rho |u|^2 / 2` on the faces of `kind`, Pa.
-pub fn mass_weighted_total_pressure(
+/// Total pressure `p + rho |u|^2 / 2` on the faces of `kind` weighted by the signed mass flux, Pa.
+pub fn flux_weighted_total_pressure(
     mesh: &FvMesh,
     flow: &Flow,
     rho: f64,
@@ -53,7 +57,7 @@ pub fn mass_weighted_total_pressure(
         let (uz, ur) = (flow.u[Z].boundary[b], flow.u[R].boundary[b]);
         flow.p.boundary[b] - flow.static_pressure_offset(rho, b) + 0.5 * rho * (uz * uz + ur * ur)
     };
-    patch_mean(mesh, kind, q, |f| flow.phi[f].abs())
+    patch_mean(mesh, kind, q, |f| flow.phi[f])
 }
 
 /// Axial force of the fluid on the faces of `kind` over the full circle, N: (pressure, viscous).
@@ -120,8 +124,8 @@ pub fn plane_pressure_force_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f6
     })
 }
 
-/// Mass-flow-weighted total pressure on the internal face plane `z = const` nearest `z_m`, Pa,
-/// with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
+/// Total pressure on the internal face plane `z = const` nearest `z_m` weighted by the signed
+/// axial mass flux, Pa, with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
 pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
     let g = &mesh.mesh;
     let ni = mesh.n_internal();
@@ -140,7 +144,7 @@ pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> O
             flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
             flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
         );
-        let w = flow.phi[f].abs();
+        let w = flow.phi[f] * g.face_normal[f][Z].signum();
         pm += (p + 0.5 * rho * (uz * uz + ur * ur)) * w;
         m += w;
     }
@@ -178,4 +182,59 @@ pub fn axial_face_planes(mesh: &FvMesh) -> Vec<f64> {
     z.sort_by(f64::total_cmp);
     z.dedup();
     z
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::Condition;
+    use crate::field::Field;
+    use geometry::{Mesh, MeshControls, Outline};
+
+    /// An outlet plane where the outer annulus leaves with total pressure `A` and the core comes
+    /// back in with `B`: the plane's total pressure must be the energy flux over the net mass flux,
+    /// `(m_out A - m_back B) / (m_out - m_back)` (weighting by |phi| would give a different number).
+    #[test]
+    fn total_pressure_of_a_plane_with_backflow_is_its_energy_flux_per_net_mass_flux() {
+        let o = Outline::pipe(0.02, 0.05).unwrap();
+        let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
+        let g = &mesh.mesh;
+        let ni = mesh.n_internal();
+        let nb = g.n_faces() - ni;
+        let rho = 1000.0;
+        let field = |v: f64| Field::new(&mesh, v, vec![Condition::ZeroGradient; nb]);
+        let mut flow = Flow {
+            u: [field(0.0), field(0.0)],
+            p: field(0.0),
+            phi: vec![0.0; g.n_faces()],
+            k: None,
+        };
+        let (p0_out, p0_back) = (5000.0, 1000.0);
+        let (mut m_out, mut m_back) = (0.0, 0.0);
+        let outlet = g.patch(PatchKind::Outlet).unwrap();
+        for f in outlet.faces() {
+            let b = f - ni;
+            let backflow = g.face_centre[f][R] < 0.005;
+            let (uz, p0) = if backflow {
+                (-0.5, p0_back)
+            } else {
+                (2.0, p0_out)
+            };
+            flow.u[Z].boundary[b] = uz;
+            flow.p.boundary[b] = p0 - 0.5 * rho * uz * uz;
+            flow.phi[f] = rho * uz * g.face_area_vector[f][Z];
+            if backflow {
+                m_back -= flow.phi[f];
+            } else {
+                m_out += flow.phi[f];
+            }
+        }
+        assert!(m_back > 0.05 * m_out, "the test plane needs real backflow");
+        let expected = (m_out * p0_out - m_back * p0_back) / (m_out - m_back);
+        let got = flux_weighted_total_pressure(&mesh, &flow, rho, PatchKind::Outlet).unwrap();
+        assert!(
+            (got - expected).abs() < 1e-9 * expected,
+            "{got} vs {expected}"
+        );
+    }
 }

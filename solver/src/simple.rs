@@ -106,15 +106,15 @@ pub struct SimpleSolver {
     pub boundaries: BoundarySet,
     /// Cell where p' = 0 when no boundary fixes the pressure level.
     pub reference_cell: Option<usize>,
-    pressure_driven: Vec<bool>,
+    pub(crate) pressure_driven: Vec<bool>,
     mu_face: Vec<f64>,
     mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
-    pressure_solver: DirectSolver,
+    pub(crate) pressure_solver: DirectSolver,
     matrices: [FvMatrix; 2],
-    correction_matrix: FvMatrix,
+    pub(crate) correction_matrix: FvMatrix,
     inlet_flux: f64,
-    previous: Option<(Vec<f64>, Vec<f64>)>,
+    pub(crate) previous: Option<(Vec<f64>, Vec<f64>)>,
     /// The k-epsilon model, when the flow is turbulent.
     pub turbulence: Option<KEpsilon>,
 }
@@ -179,6 +179,16 @@ impl SimpleSolver {
         self.mu_cell = cell;
         self.mu_face = face;
         self.turbulence = Some(ke);
+    }
+
+    /// Restarts k-epsilon from the velocity of `flow` (see [`KEpsilon::start_from_velocity`]).
+    pub fn start_turbulence_from(&mut self, flow: &Flow, intensity: f64, length_scale_m: f64) {
+        if let Some(ke) = self.turbulence.as_mut() {
+            ke.start_from_velocity(&self.mesh, &self.fluid, &flow.u, intensity, length_scale_m);
+            let (cell, face) = ke.effective_viscosity(&self.mesh, &self.fluid);
+            self.mu_cell = cell;
+            self.mu_face = face;
+        }
     }
 
     /// The pressure-correction matrix of the last iteration (for benchmarks and checks).
@@ -361,7 +371,7 @@ impl SimpleSolver {
                 &flow.u,
                 &flow.phi,
                 s.turbulence_convection,
-                s.relax_turbulence,
+                s.relax_turbulence_at(iteration),
                 iteration,
             )?;
             let (cell, face) = ke.effective_viscosity(mesh, &self.fluid);

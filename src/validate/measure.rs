@@ -59,7 +59,7 @@ pub fn axis_pressure_gradient(s: &Solved, z0: f64, z1: f64) -> anyhow::Result<f6
     Ok(line_fit(&pts).0)
 }
 
-/// Mass-weighted total pressure (Pa) on every axial face plane with z in [z0, z1] (m).
+/// Signed-flux-weighted total pressure (Pa) on every axial face plane with z in [z0, z1] (m).
 pub fn total_pressure_profile(s: &Solved, rho: f64, z0: f64, z1: f64) -> Vec<(f64, f64)> {
     let m = &s.solver.mesh;
     report::axial_face_planes(m)

@@ -129,6 +129,32 @@ impl KEpsilon {
         }
     }
 
+    /// Starts k and epsilon from the velocity field `u` with the inlet's intensity `i` and length
+    /// scale `l` (m): `k = 3/2 (i |u|)^2`, `eps = C_mu^(3/4) k^(3/2) / l` per cell, never below the
+    /// uniform start; then `mu_t` follows.
+    pub fn start_from_velocity(
+        &mut self,
+        mesh: &FvMesh,
+        fluid: &Fluid,
+        u: &[Field; 2],
+        i: f64,
+        l: f64,
+    ) {
+        let c_mu = self.constants.c_mu;
+        for c in 0..mesh.n_cells() {
+            let speed = u[Z].internal[c].hypot(u[R].internal[c]);
+            let [k, e] = super::inlet_turbulence(speed, i, l, c_mu);
+            if k > self.k.internal[c] {
+                self.k.internal[c] = k;
+                self.epsilon.internal[c] = e;
+            }
+            self.mu_t[c] =
+                fluid.density_kg_m3 * c_mu * self.k.internal[c].powi(2) / self.epsilon.internal[c];
+        }
+        self.k.update_boundary(mesh);
+        self.epsilon.update_boundary(mesh);
+    }
+
     /// Effective viscosity `mu + mu_t` per cell and per face (walls: the wall-function `mu_w`), Pa s.
     pub fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
         let mu = fluid.viscosity_pa_s;
