@@ -197,4 +197,23 @@ fn laminar_port_solve_writes_summary_and_fields() {
     assert!((c - f / v).abs() <= 1e-12 * c.abs());
     let vtu = std::fs::read_to_string(out.join("fields.vtu")).unwrap();
     assert!(vtu.contains("Name=\"U\"") && vtu.contains("Name=\"p\""));
+    // history.csv: one row per iteration; its last row is the state summary.json reports.
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let mut lines = history.lines();
+    assert_eq!(lines.next(), Some(portdamp::output::history::HEADER));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, summary["iterations"].as_u64().unwrap());
+    let last = rows.last().unwrap();
+    let dp = summary["dp_total_pa"].as_f64().unwrap();
+    assert!(
+        (last[8] - dp).abs() <= 1e-8 * dp.abs(),
+        "{} vs {dp}",
+        last[8]
+    );
+    assert!((last[9] - f).abs() <= 1e-8 * f.abs(), "{} vs {f}", last[9]);
+    assert!(rows
+        .windows(2)
+        .all(|w| w[1][0] == w[0][0] + 1.0 && w[1][1] >= w[0][1]));
 }

@@ -24,6 +24,9 @@ pub struct FvMesh {
     pub non_orthogonal: Vec<[f64; 2]>,
     /// Normal distance from the owner centre to each boundary face, m (index `f - n_internal`).
     pub wall_distance: Vec<f64>,
+    /// Internal faces with a non-orthogonal part (`|T_f| > 1e-9 |S_f|`): the only faces whose
+    /// explicit diffusion correction is not zero.
+    pub non_orthogonal_faces: Vec<usize>,
 }
 
 fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -65,6 +68,11 @@ impl FvMesh {
                 delta.push(d);
             }
         }
+        let non_orthogonal_faces = (0..ni)
+            .filter(|&f| {
+                non_orthogonal[f][Z].hypot(non_orthogonal[f][R]) > 1e-9 * mesh.face_area[f]
+            })
+            .collect();
         FvMesh {
             mesh,
             weight,
@@ -72,7 +80,13 @@ impl FvMesh {
             diffusion_factor,
             non_orthogonal,
             wall_distance,
+            non_orthogonal_faces,
         }
+    }
+
+    /// True when no internal face has a non-orthogonal part (diffusion needs no gradients).
+    pub fn is_orthogonal(&self) -> bool {
+        self.non_orthogonal_faces.is_empty()
     }
 
     /// Number of cells.

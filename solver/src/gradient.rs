@@ -12,21 +12,28 @@ use geometry::{R, Z};
 /// Gradient (d/dz, d/dr) of `field` in every cell.
 pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
     let m = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let (owner, neighbour, s, w) = (&m.owner, &m.neighbour, &m.face_area_vector, &mesh.weight);
+    let x = &field.internal;
     let mut g = vec![[0.0; 2]; m.n_cells()];
-    for f in 0..m.n_faces() {
-        let s = m.face_area_vector[f];
-        let phi_f = field.face_value(mesh, f);
-        let o = m.owner[f];
-        g[o][Z] += phi_f * s[Z];
-        g[o][R] += phi_f * s[R];
-        if f < mesh.n_internal() {
-            let n = m.neighbour[f];
-            g[n][Z] -= phi_f * s[Z];
-            g[n][R] -= phi_f * s[R];
-        }
+    // Internal faces, linear interpolation; then boundary faces with their boundary values.
+    for f in 0..ni {
+        let (o, n) = (owner[f], neighbour[f]);
+        let phi_f = w[f] * x[o] + (1.0 - w[f]) * x[n];
+        let (fz, fr) = (phi_f * s[f][Z], phi_f * s[f][R]);
+        g[o][Z] += fz;
+        g[o][R] += fr;
+        g[n][Z] -= fz;
+        g[n][R] -= fr;
+    }
+    for (b, &phi_f) in field.boundary.iter().enumerate() {
+        let f = ni + b;
+        let o = owner[f];
+        g[o][Z] += phi_f * s[f][Z];
+        g[o][R] += phi_f * s[f][R];
     }
     for c in 0..m.n_cells() {
-        g[c][R] -= field.internal[c] * m.cell_area[c];
+        g[c][R] -= x[c] * m.cell_area[c];
         let v = m.cell_volume[c];
         g[c][Z] /= v;
         g[c][R] /= v;

@@ -24,6 +24,21 @@ pub enum Convergence {
     NotConverged,
 }
 
+/// What a user reads off one outer iteration: the convergence history of a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Outer iteration, from 1.
+    pub iteration: usize,
+    /// Wall time since the solve started, s.
+    pub seconds: f64,
+    /// Area-averaged static pressure on the inlet plane, Pa (the outlet is at 0 or the reference).
+    pub inlet_pressure_pa: f64,
+    /// Total-pressure drop, inlet minus outlet, Pa.
+    pub dp_total_pa: f64,
+    /// Axial force on the port walls, N.
+    pub force_z_n: f64,
+}
+
 /// Samples of (dp_total in Pa, port force in N) and the settling test.
 #[derive(Debug, Clone)]
 pub struct IntegralMonitor {
@@ -31,6 +46,28 @@ pub struct IntegralMonitor {
     window: usize,
     tolerance: f64,
     samples: Vec<(usize, [f64; 2])>,
+}
+
+impl Sample {
+    /// The sample of `flow` at `iteration`, `seconds` into the solve.
+    pub fn of(
+        mesh: &FvMesh,
+        flow: &Flow,
+        rho: f64,
+        mu_face: &[f64],
+        iteration: usize,
+        seconds: f64,
+    ) -> Sample {
+        let [dp_total_pa, force_z_n] = IntegralMonitor::integrals(mesh, flow, rho, mu_face);
+        Sample {
+            iteration,
+            seconds,
+            inlet_pressure_pa: report::area_averaged_pressure(mesh, flow, rho, PatchKind::Inlet)
+                .unwrap_or(0.0),
+            dp_total_pa,
+            force_z_n,
+        }
+    }
 }
 
 impl IntegralMonitor {

@@ -38,6 +38,18 @@ pub enum ConvectionScheme {
     Central,
 }
 
+impl ConvectionScheme {
+    /// True when the scheme reads the cell gradient of the convected quantity.
+    pub fn reads_gradient(self) -> bool {
+        matches!(
+            self,
+            ConvectionScheme::LinearUpwind
+                | ConvectionScheme::LimitedLinearUpwind
+                | ConvectionScheme::VanLeer
+        )
+    }
+}
+
 /// Pressure-velocity coupling variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "UPPERCASE")]

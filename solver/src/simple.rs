@@ -13,7 +13,7 @@ use crate::gradient::green_gauss;
 use crate::linear::{BiCgStab, DirectSolver, Factorisation, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::momentum::{self, MomentumInputs};
-use crate::monitor::{Convergence, IntegralMonitor};
+use crate::monitor::{Convergence, IntegralMonitor, Sample};
 use crate::pressure::{self, RhieChowInputs};
 use crate::settings::{Fluid, PressureCoupling, SolverSettings};
 use crate::turbulence::KEpsilon;
@@ -85,6 +85,8 @@ pub struct Solution {
     pub flow: Flow,
     /// Residuals of every iteration.
     pub history: Vec<Residuals>,
+    /// Inlet pressure, dp_total, port force and elapsed time of every iteration.
+    pub samples: Vec<Sample>,
     /// True when the solve converged (by residuals or by settled integrals).
     pub converged: bool,
     /// How the solve ended.
@@ -259,7 +261,6 @@ impl SimpleSolver {
             let m = &mut self.matrices[c];
             momentum::assemble(mesh, &inputs, c, m);
             m.relax(s.relax_u, &flow.u[c].internal);
-            res[c] = m.normalised_residual(mesh, &flow.u[c].internal);
         }
         for c in [Z, R] {
             let m = &self.matrices[c];
@@ -267,6 +268,8 @@ impl SimpleSolver {
             let rep = self
                 .momentum_solver
                 .solve(m, &mut flow.u[c].internal, &controls);
+            // The solver's initial residual is the equation's normalised residual (OpenFOAM's).
+            res[c] = rep.initial_residual;
             if !rep.final_residual.is_finite() {
                 return Err(SolverError::Diverged {
                     iteration,
@@ -407,21 +410,25 @@ impl SimpleSolver {
         let mut convergence = Convergence::NotConverged;
         let s = self.settings;
         let mut monitor = IntegralMonitor::new(10, s.settle_window, s.integral_tolerance);
+        let mut samples = Vec::new();
+        let start = std::time::Instant::now();
+        let rho = self.fluid.density_kg_m3;
         self.previous = None;
         for it in 1..=s.max_iterations {
             let r = self.iterate(&mut flow, it)?;
             observe(&r);
             history.push(r);
+            // The plane pressures need k (2/3 rho k is inside p); a copy per iteration is cheap.
+            flow.k = self.turbulence.as_ref().map(|ke| ke.k.clone());
+            let seconds = start.elapsed().as_secs_f64();
+            let sample = Sample::of(&self.mesh, &flow, rho, &self.mu_face, it, seconds);
+            samples.push(sample);
             if r.max() < s.tolerance {
                 convergence = Convergence::Residuals;
                 break;
             }
             if monitor.due(it) {
-                let rho = self.fluid.density_kg_m3;
-                monitor.push(
-                    it,
-                    IntegralMonitor::integrals(&self.mesh, &flow, rho, &self.mu_face),
-                );
+                monitor.push(it, [sample.dp_total_pa, sample.force_z_n]);
                 let others = r.u_z.max(r.u_r).max(r.k).max(r.epsilon);
                 if others < s.plateau_tolerance && monitor.settled() {
                     convergence = Convergence::Integrals;
@@ -440,6 +447,7 @@ impl SimpleSolver {
         Ok(Solution {
             flow,
             history,
+            samples,
             converged,
             convergence,
             integral_variation,

@@ -18,7 +18,8 @@ pub fn read_case(path: &Path) -> anyhow::Result<Case> {
     Case::from_toml(&text).with_context(|| format!("in {}", path.display()))
 }
 
-/// Solves `case` at `velocity` (or its flow.velocity) and writes the results to `out`.
+/// Solves `case` at `velocity` (or its flow.velocity) and writes fields.vtu, summary.json and
+/// history.csv to `out`.
 pub fn solve_case(
     case: &Case,
     velocity: Option<f64>,
@@ -55,6 +56,7 @@ pub fn solve_case(
     ));
     output::write_fields(&out.join("fields.vtu"), &solved, case.fluid.density_kg_m3)?;
     output::write_json(&out.join("summary.json"), s)?;
+    output::history::write_history(&out.join("history.csv"), &solved)?;
     Ok(solved)
 }
 

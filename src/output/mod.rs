@@ -2,6 +2,7 @@
 //! (a temporary file in the same directory, then a rename), so a reader never sees half a file.
 
 pub mod frf;
+pub mod history;
 pub mod openfoam;
 pub mod plots;
 pub mod table;

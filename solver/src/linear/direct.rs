@@ -9,10 +9,16 @@
 
 use crate::fvmesh::FvMesh;
 use crate::matrix::FvMatrix;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 
 /// The compressed-column pattern of the mesh's matrices and where each coefficient goes.
 #[derive(Debug, Clone)]
@@ -97,14 +103,34 @@ pub enum Factorisation {
     Lu,
 }
 
+/// faer's choice between simplicial and supernodal Cholesky.
+const SUPERNODAL: SupernodalThreshold = SupernodalThreshold::AUTO;
+
 /// A direct sparse solver that keeps its pattern and symbolic factorisation between solves.
-#[derive(Debug)]
+///
+/// For Cholesky every buffer is kept as well (the factor's values and the workspace), so a
+/// numeric refactorisation allocates nothing: faer's low-level `factorize_numeric_llt` writes
+/// into them in place.
 pub struct DirectSolver {
     pattern: SparsePattern,
     kind: Factorisation,
     values: Vec<f64>,
-    symbolic_llt: Option<SymbolicLlt<usize>>,
+    cholesky: Option<SymbolicCholesky<usize>>,
+    l_values: Vec<f64>,
+    work: MemBuffer,
+    factorised: bool,
     symbolic_lu: Option<SymbolicLu<usize>>,
+    lu: Option<Lu<usize, f64>>,
+}
+
+impl std::fmt::Debug for DirectSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DirectSolver")
+            .field("kind", &self.kind)
+            .field("n", &self.pattern.n)
+            .field("factor_nnz", &self.l_values.len())
+            .finish()
+    }
 }
 
 impl DirectSolver {
@@ -114,28 +140,59 @@ impl DirectSolver {
             pattern: SparsePattern::new(mesh),
             kind,
             values: Vec::new(),
-            symbolic_llt: None,
+            cholesky: None,
+            l_values: Vec::new(),
+            work: MemBuffer::new(StackReq::EMPTY),
+            factorised: false,
             symbolic_lu: None,
+            lu: None,
         }
     }
 
-    /// Solves `m x = b` (b = `m.source`), writing the solution into `x`.
+    /// Solves `m x = b` (b = `m.source`), writing the solution into `x`; keeps the factor.
     pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64]) -> Result<(), String> {
+        self.factorise(m)?;
+        self.solve_factorised(&m.source, x)
+    }
+
+    /// Factorises the coefficients of `m`: the symbolic phase once, then only the numeric one.
+    pub fn factorise(&mut self, m: &FvMatrix) -> Result<(), String> {
         self.pattern.fill(m, &mut self.values);
         let a = SparseColMatRef::new(self.pattern.symbolic(), &self.values);
-        x.copy_from_slice(&m.source);
-        let rhs = MatMut::from_column_major_slice_mut(x, self.pattern.n, 1);
         match self.kind {
             Factorisation::Cholesky => {
-                if self.symbolic_llt.is_none() {
-                    let s = SymbolicLlt::try_new(a.symbolic(), Side::Lower)
-                        .map_err(|e| format!("{e:?}"))?;
-                    self.symbolic_llt = Some(s);
-                }
-                let sym = self.symbolic_llt.clone().expect("symbolic set above");
-                let llt = Llt::try_new_with_symbolic(sym, a, Side::Lower)
+                if self.cholesky.is_none() {
+                    let params = CholeskySymbolicParams {
+                        supernodal_flop_ratio_threshold: SUPERNODAL,
+                        ..Default::default()
+                    };
+                    let sym = factorize_symbolic_cholesky(
+                        a.symbolic(),
+                        Side::Lower,
+                        SymmetricOrdering::Amd,
+                        params,
+                    )
                     .map_err(|e| format!("{e:?}"))?;
-                llt.solve_in_place(rhs);
+                    self.l_values = vec![0.0; sym.len_val()];
+                    let req = StackReq::any_of(&[
+                        sym.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+                        sym.solve_in_place_scratch::<f64>(1, Par::Seq),
+                    ]);
+                    self.work = MemBuffer::new(req);
+                    self.cholesky = Some(sym);
+                }
+                let sym = self.cholesky.as_ref().expect("symbolic set above");
+                sym.factorize_numeric_llt(
+                    &mut self.l_values,
+                    a,
+                    Side::Lower,
+                    Default::default(),
+                    Par::Seq,
+                    MemStack::new(&mut self.work),
+                    Default::default(),
+                )
+                .map_err(|e| format!("{e:?}"))?;
+                self.factorised = true;
             }
             Factorisation::Lu => {
                 if self.symbolic_lu.is_none() {
@@ -143,9 +200,27 @@ impl DirectSolver {
                     self.symbolic_lu = Some(s);
                 }
                 let sym = self.symbolic_lu.clone().expect("symbolic set above");
-                let lu = Lu::try_new_with_symbolic(sym, a).map_err(|e| format!("{e:?}"))?;
-                lu.solve_in_place(rhs);
+                self.lu = Some(Lu::try_new_with_symbolic(sym, a).map_err(|e| format!("{e:?}"))?);
             }
+        }
+        Ok(())
+    }
+
+    /// Solves with the last factorisation for the right-hand side `b`, writing into `x`.
+    pub fn solve_factorised(&mut self, b: &[f64], x: &mut [f64]) -> Result<(), String> {
+        x.copy_from_slice(b);
+        let rhs = MatMut::from_column_major_slice_mut(x, self.pattern.n, 1);
+        match (self.kind, &self.cholesky, &self.lu) {
+            (Factorisation::Cholesky, Some(sym), _) if self.factorised => {
+                LltRef::<'_, usize, f64>::new(sym, &self.l_values).solve_in_place_with_conj(
+                    Conj::No,
+                    rhs,
+                    Par::Seq,
+                    MemStack::new(&mut self.work),
+                );
+            }
+            (Factorisation::Lu, _, Some(lu)) => lu.solve_in_place(rhs),
+            _ => return Err("no factorisation to solve with".to_string()),
         }
         if x.iter().all(|v| v.is_finite()) {
             Ok(())

@@ -9,7 +9,8 @@ use crate::fvmesh::FvMesh;
 use crate::matrix::FvMatrix;
 use geometry::{R, Z};
 
-/// Adds `-laplacian(gamma, psi)` to `m`; `grad` is the cell gradient of `psi` (non-orthogonal part).
+/// Adds `-laplacian(gamma, psi)` to `m`; `grad` is the cell gradient of `psi`, read only on
+/// non-orthogonal faces (it may be empty on an orthogonal mesh).
 pub fn diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, grad: &[[f64; 2]], m: &mut FvMatrix) {
     let g = &mesh.mesh;
     let ni = mesh.n_internal();
@@ -20,6 +21,9 @@ pub fn diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, grad: &[[f64; 2]], m
         m.diag[n] += a;
         m.upper[f] -= a;
         m.lower[f] -= a;
+    }
+    for &f in &mesh.non_orthogonal_faces {
+        let (p, n) = (g.owner[f], g.neighbour[f]);
         let t = mesh.non_orthogonal[f];
         let gz = mesh.interpolate(f, grad[p][Z], grad[n][Z]);
         let gr = mesh.interpolate(f, grad[p][R], grad[n][R]);

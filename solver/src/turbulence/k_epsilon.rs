@@ -269,7 +269,7 @@ impl KEpsilon {
             |sigma: f64| -> Vec<f64> { mu_t_face.iter().map(|t| mu + t / sigma).collect() };
         let controls = KrylovControls::default();
         // Dissipation.
-        let grad_e = green_gauss(mesh, &self.epsilon);
+        let grad_e = gradient_if_read(mesh, &self.epsilon, scheme);
         let gamma_e = face_visc(c.sigma_eps);
         let m = &mut self.matrix;
         m.clear();
@@ -290,12 +290,14 @@ impl KEpsilon {
             m,
             wall_cells.iter().map(|&(cell, _, eps)| (cell, eps)),
         );
-        let res_e = m.normalised_residual(mesh, e);
-        self.solver.solve(m, &mut self.epsilon.internal, &controls);
+        let res_e = self
+            .solver
+            .solve(m, &mut self.epsilon.internal, &controls)
+            .initial_residual;
         bound(&mut self.epsilon.internal, self.floors[1]);
         self.epsilon.update_boundary(mesh);
         // Turbulence kinetic energy.
-        let grad_k = green_gauss(mesh, &self.k);
+        let grad_k = gradient_if_read(mesh, &self.k, scheme);
         let gamma_k = face_visc(c.sigma_k);
         let m = &mut self.matrix;
         m.clear();
@@ -305,8 +307,10 @@ impl KEpsilon {
         explicit_source(m, (0..n).map(|i| production[i] * g.cell_volume[i]));
         implicit_source(m, (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]));
         m.relax(relax, k);
-        let res_k = m.normalised_residual(mesh, k);
-        self.solver.solve(m, &mut self.k.internal, &controls);
+        let res_k = self
+            .solver
+            .solve(m, &mut self.k.internal, &controls)
+            .initial_residual;
         bound(&mut self.k.internal, self.floors[0]);
         self.k.update_boundary(mesh);
         for (name, r, f) in [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)] {
@@ -331,6 +335,16 @@ impl KEpsilon {
 }
 
 /// Imposes `x_c = value` in the listed cells: unit diagonal, zero row off-diagonals.
+/// The cell gradient of `psi` when the convection `scheme` or the non-orthogonal diffusion
+/// correction reads it; empty otherwise (upwind k and epsilon on an orthogonal mesh).
+fn gradient_if_read(mesh: &FvMesh, psi: &Field, scheme: ConvectionScheme) -> Vec<[f64; 2]> {
+    if scheme.reads_gradient() || !mesh.is_orthogonal() {
+        green_gauss(mesh, psi)
+    } else {
+        Vec::new()
+    }
+}
+
 fn fix_values(mesh: &FvMesh, m: &mut FvMatrix, cells: impl Iterator<Item = (usize, f64)>) {
     let g = &mesh.mesh;
     let mut fixed = vec![None; g.n_cells()];
