@@ -3,14 +3,20 @@
 
 For each case and velocity: `portdamp solve`, then `portdamp export-openfoam` and `simpleFoam` in the
 exported case. Prints dp_total, F_z and c from each, their relative difference, iterations, wall
-seconds and the time ratio. simpleFoam's time to the answer is its ExecutionTime at the first
-iteration after which the inlet pressure stays within 0.5 % of its final value.
+seconds and the time ratios, as a markdown table.
+
+Time to the answer, the same rule for both codes: the wall time at the first iteration after which
+the inlet pressure stays within 0.5 % of its final value (simpleFoam: ExecutionTime from its log and
+the areaAverage(inlet) function object; portdamp: history.csv). portdamp's time to its own stop
+(all residuals < 1e-6, or settled integrals) is printed too, with the ratio against it.
+simpleFoam's p holds 2/3 k; its plane total pressures here subtract the flux-weighted 2/3 k, as
+portdamp's do.
 
 Usage: python3 benches/openfoam_compare.py [--iterations 5000] [--velocities 0.01 0.05 0.1]
        [--cases cases/seed-sudden.toml cases/seed-conical.toml] [--work /tmp/of-compare]
 Needs: cargo build --release; Debian's openfoam (v1912) with /usr/share/openfoam/etc/bashrc.
 """
-import argparse, json, os, re, subprocess, time
+import argparse, csv, json, os, re, subprocess, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.environ.get("PORTDAMP_BIN", os.path.join(ROOT, "target", "release", "portdamp"))
@@ -18,12 +24,26 @@ BASHRC = "/usr/share/openfoam/etc/bashrc"
 WEDGE_TO_FULL = 360.0 / 5.0
 
 
+def settled(values):
+    """Index of the first iteration after which `values` stays within 0.5 % of its last value."""
+    final, k = values[-1], len(values) - 1
+    while k > 0 and abs(values[k - 1] - final) <= 0.005 * abs(final):
+        k -= 1
+    return k
+
+
 def portdamp(case, v, out):
     t = time.time()
     subprocess.run([BIN, "solve", case, "--velocity", str(v), "--quiet", "--out", out], check=True,
                    env={**os.environ, "RAYON_NUM_THREADS": "1"})
+    wall = time.time() - t
     s = json.load(open(os.path.join(out, "summary.json")))
-    return s, time.time() - t
+    rows = list(csv.DictReader(open(os.path.join(out, "history.csv"))))
+    k = settled([float(r["inlet_pressure_pa"]) for r in rows])
+    s["iterations_to_answer"] = k + 1
+    s["seconds_to_answer"] = float(rows[k]["seconds"])
+    s["process_seconds"] = wall
+    return s, wall
 
 
 def simplefoam(case, v, out, iterations, rho):
@@ -54,12 +74,10 @@ def simplefoam(case, v, out, iterations, rho):
             if ki and ko:
                 p0i -= 2.0 / 3.0 * float(ki.group(1))
                 p0o -= 2.0 / 3.0 * float(ko.group(1))
-    final = p_in[-1]
-    settled = len(p_in) - 1
-    while settled > 0 and abs(p_in[settled - 1] - final) <= 0.005 * abs(final):
-        settled -= 1
+    k = settled(p_in)
     return {"dp_total_pa": (p0i - p0o) * rho, "force_z_n": fz * WEDGE_TO_FULL,
-            "iterations_to_answer": settled + 1, "seconds_to_answer": exec_t[settled],
+            "iterations_to_answer": k + 1, "seconds_to_answer": exec_t[k],
+            "seconds_run": exec_t[-1],
             "iterations_run": len(p_in), "wall_seconds": wall}
 
 
@@ -77,16 +95,18 @@ def main():
             s, pd_wall = portdamp(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "portdamp"))
             of = simplefoam(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "openfoam"), a.iterations, 1000.0)
             rows.append((tag, s, pd_wall, of, v))
-    print(f"{'case':<22}{'dp_total pd':>12}{'dp_total OF':>12}{'diff':>8}{'F_z pd':>10}{'F_z OF':>10}{'diff':>8}"
-          f"{'c pd':>10}{'c OF':>10}{'it pd':>7}{'it OF':>7}{'s pd':>7}{'s OF':>8}{'ratio':>7}")
+    print("| case | dp_total pd [Pa] | dp_total OF [Pa] | diff | F_z pd [N] | F_z OF [N] | diff | c pd [N s/m] "
+          "| to answer: its pd / OF | s pd / OF | ratio | pd to own stop: its, s | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for tag, s, pd_wall, of, v in rows:
         d1 = s["dp_total_pa"] / of["dp_total_pa"] - 1
         d2 = s["force_z_n"] / of["force_z_n"] - 1
-        print(f"{tag:<22}{s['dp_total_pa']:>12.1f}{of['dp_total_pa']:>12.1f}{100*d1:>+7.2f}%{s['force_z_n']:>10.2f}"
-              f"{of['force_z_n']:>10.2f}{100*d2:>+7.2f}%{s['damping_n_s_m']:>10.1f}{of['force_z_n']/v:>10.1f}"
-              f"{s['iterations']:>7}{of['iterations_to_answer']:>7}{s['wall_seconds']:>7.2f}{of['seconds_to_answer']:>8.1f}"
-              f"{of['seconds_to_answer']/s['wall_seconds']:>7.1f}")
-
+        print(f"| {tag} | {s['dp_total_pa']:.1f} | {of['dp_total_pa']:.1f} | {100*d1:+.2f} % "
+              f"| {s['force_z_n']:.2f} | {of['force_z_n']:.2f} | {100*d2:+.2f} % | {s['damping_n_s_m']:.1f} "
+              f"| {s['iterations_to_answer']} / {of['iterations_to_answer']} "
+              f"| {s['seconds_to_answer']:.2f} / {of['seconds_to_answer']:.2f} "
+              f"| {of['seconds_to_answer']/s['seconds_to_answer']:.1f} "
+              f"| {s['iterations']}, {s['wall_seconds']:.2f} | {of['seconds_to_answer']/s['wall_seconds']:.1f} |")
 
 if __name__ == "__main__":
     main()

@@ -1,87 +1,104 @@
-//! Cost growth with mesh size: one SIMPLE iteration and a full converged laminar solve of the
-//! laminar sudden port (`cases/port-laminar.toml`) at three mesh resolutions.
-//! Run: `cargo bench --bench solver_scaling`. Prints cells, iterations and seconds.
+//! Cost growth with mesh size (issue 5): the seed sudden port, k-epsilon at 0.05 m/s, solved to
+//! convergence at four meshes from about 10k to 160k cells (`mesh.radial_cells` 28, 56, 80, 120;
+//! the axial spacing follows), one core. Prints cells, outer iterations, seconds per SIMPLE
+//! iteration (the SIMPLE loop's wall time over its iterations, from the solve's history), peak
+//! memory and the exponent b of `seconds per iteration ~ cells^b` (least squares in log-log).
+//!
+//! Run: `cargo bench --bench solver_scaling` (about 15 minutes on one core). Each size runs in a
+//! child process of this binary so its peak resident memory (VmHWM) is its own.
+//! `cargo bench --bench solver_scaling -- --radial 28` runs one size.
 
 use portdamp::case::Case;
 use portdamp::pipeline;
-use solver::linear::{BiCgStab, DirectSolver, Factorisation, KrylovControls};
-use std::time::Instant;
 
-/// Seconds per pressure-correction solve: faer sparse Cholesky (symbolic factorisation reused)
-/// against BiCGStab-DILU converged to 1e-10 of the initial residual, on the same matrix.
-fn pressure_solvers(solver: &portdamp::pipeline::Solved) -> (f64, f64, usize) {
-    let mesh = &solver.solver.mesh;
-    let m = solver.solver.correction_matrix();
-    let n = mesh.n_cells();
-    let reps = 10;
-    let mut direct = DirectSolver::new(mesh, Factorisation::Cholesky);
-    let mut x = vec![0.0; n];
-    direct.solve(m, &mut x).unwrap(); // symbolic factorisation, done once per mesh
-    let t = Instant::now();
-    for _ in 0..reps {
-        direct.solve(m, &mut x).unwrap();
-    }
-    let t_direct = t.elapsed().as_secs_f64() / reps as f64;
-    let mut krylov = BiCgStab::new(mesh);
-    let controls = KrylovControls {
-        tolerance: 1e-300,
-        relative_tolerance: 1e-10,
-        max_iterations: 5000,
-    };
-    let t = Instant::now();
-    let mut its = 0;
-    for _ in 0..reps {
-        let mut y = vec![0.0; n];
-        its = krylov.solve(m, &mut y, &controls).iterations;
-    }
-    (t_direct, t.elapsed().as_secs_f64() / reps as f64, its)
+const RADIAL: [usize; 4] = [28, 56, 80, 120];
+
+/// Peak resident memory of this process, bytes (Linux `VmHWM`).
+fn peak_rss_bytes() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        .map_or(0, |kb| kb * 1024)
+}
+
+/// Solves one size and prints `cells iterations converged s_per_iteration total_s peak_bytes`.
+fn run_one(radial: usize) {
+    solver::linear::use_single_thread();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
+    let mut case = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    case.mesh.radial_cells = radial;
+    case.solver.max_iterations = 6000;
+    let s = pipeline::solve(&case, 0.05, |_| {}).unwrap();
+    let samples = &s.solution.samples;
+    let loop_s = samples.last().map_or(0.0, |x| x.seconds);
+    println!(
+        "{} {} {} {:.6} {:.3} {}",
+        s.summary.cells,
+        s.summary.iterations,
+        s.summary.converged,
+        loop_s / samples.len() as f64,
+        s.summary.wall_seconds,
+        peak_rss_bytes()
+    );
 }
 
 fn main() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/port-laminar.toml");
-    let base = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let v = base.flow.velocity.unwrap();
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--radial") {
+        run_one(args[i + 1].parse().expect("--radial N"));
+        return;
+    }
     println!(
-        "{:>8} {:>8} {:>14} {:>11} {:>12} {:>10} {:>14} {:>14} {:>6}",
+        "{:>7} {:>8} {:>11} {:>10} {:>14} {:>10} {:>10} {:>12}",
         "radial",
         "cells",
-        "s/iteration",
         "iterations",
-        "solve s",
         "converged",
-        "p' Cholesky s",
-        "p' BiCGStab s",
-        "its"
+        "ms/iteration",
+        "solve s",
+        "peak MiB",
+        "bytes/cell"
     );
-    for radial in [8, 16, 32] {
-        let mut case = base.clone();
-        case.mesh.radial_cells = radial;
-        // One iteration: the mean of 10 iterations after 5 warm-up ones on a fresh solver.
-        let (mut solver, _) = pipeline::build_solver(&case, v).unwrap();
-        let mut flow = solver.initial_flow(v);
-        for it in 1..=5 {
-            solver.iterate(&mut flow, it).unwrap();
-        }
-        let t = Instant::now();
-        for it in 6..=15 {
-            solver.iterate(&mut flow, it).unwrap();
-        }
-        let per_iteration = t.elapsed().as_secs_f64() / 10.0;
-        let t = Instant::now();
-        let solved = pipeline::solve(&case, v, |_| {}).unwrap();
-        let total = t.elapsed().as_secs_f64();
-        let (t_direct, t_krylov, its) = pressure_solvers(&solved);
-        println!(
-            "{:>8} {:>8} {:>14.5} {:>11} {:>12.3} {:>10} {:>14.6} {:>14.6} {:>6}",
-            radial,
-            solved.summary.cells,
-            per_iteration,
-            solved.summary.iterations,
-            total,
-            solved.summary.converged,
-            t_direct,
-            t_krylov,
-            its
+    let exe = std::env::current_exe().unwrap();
+    let mut points = Vec::new();
+    for radial in RADIAL {
+        let out = std::process::Command::new(&exe)
+            .args(["--radial", &radial.to_string()])
+            .env("RAYON_NUM_THREADS", "1")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        let f: Vec<&str> = text.split_whitespace().collect();
+        let (cells, per_it, peak): (f64, f64, f64) = (
+            f[0].parse().unwrap(),
+            f[3].parse().unwrap(),
+            f[5].parse().unwrap(),
         );
+        println!(
+            "{:>7} {:>8} {:>11} {:>10} {:>14.2} {:>10} {:>10.1} {:>12.0}",
+            radial,
+            f[0],
+            f[1],
+            f[2],
+            1e3 * per_it,
+            f[4],
+            peak / 1048576.0,
+            peak / cells
+        );
+        points.push((cells.ln(), per_it.ln()));
     }
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |a, p| {
+        (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2))
+    });
+    println!(
+        "seconds per iteration ~ cells^{:.2} (least squares, log-log)",
+        sxy / sxx
+    );
 }

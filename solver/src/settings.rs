@@ -107,10 +107,12 @@ impl Default for SolverSettings {
             relax_p: 0.3,
             // Measured on both seed ports at all seven velocities (one core): 0.7 throughout
             // took 440-460 (sudden) and 640-960 (conical) iterations; 0.5 ramped to 0.9 over 100
-            // iterations 300-320 and 550-800. 0.9 from the first iteration diverged at 4 of 14.
+            // iterations 300-320 and 550-800, over 50 iterations 274-297 and 490-520 (inlet
+            // pressure within 0.5 % of its final value after 131-148 and 80-98). 0.9 from the
+            // first iteration diverged at 4 of 14.
             relax_turbulence: 0.9,
             relax_turbulence_start: 0.5,
-            relax_ramp_iterations: 100,
+            relax_ramp_iterations: 50,
             coupling: PressureCoupling::Simplec,
             convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,

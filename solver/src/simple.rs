@@ -198,6 +198,11 @@ impl SimpleSolver {
         &self.correction_matrix
     }
 
+    /// The effective viscosity per cell, Pa s.
+    pub fn mu_cell(&self) -> &[f64] {
+        &self.mu_cell
+    }
+
     /// The effective viscosity per face, Pa s.
     pub fn mu_face(&self) -> &[f64] {
         &self.mu_face

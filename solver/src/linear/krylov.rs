@@ -83,11 +83,16 @@ impl BiCgStab {
         }
     }
 
-    fn factorise(&mut self, m: &FvMatrix) {
+    /// DILU reciprocal diagonal into `r_diag`, and the row sums of `m` into `row_sum` (the same
+    /// face loop), so `A xbar = xbar row_sum` for the residual normalisation costs no product.
+    fn factorise(&mut self, m: &FvMatrix, row_sum: &mut [f64]) {
         self.r_diag.copy_from_slice(&m.diag);
+        row_sum.copy_from_slice(&m.diag);
         for f in 0..self.owner.len() {
             let (p, n) = (self.owner[f], self.neighbour[f]);
             self.r_diag[n] -= m.upper[f] * m.lower[f] / self.r_diag[p];
+            row_sum[p] += m.upper[f];
+            row_sum[n] += m.lower[f];
         }
         for d in &mut self.r_diag {
             *d = 1.0 / *d;
@@ -111,13 +116,12 @@ impl BiCgStab {
     /// Solves `m x = m.source` from the initial guess in `x`.
     pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64], c: &KrylovControls) -> KrylovReport {
         let n = x.len();
-        self.factorise(m);
         let mut w = std::mem::take(&mut self.work);
         let [r, r0, p, v, y, s, t] = &mut w;
+        self.factorise(m, t);
         // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|.
         let mean = x.iter().sum::<f64>() / n as f64;
-        y.fill(mean);
-        self.multiply(m, y, t);
+        t.iter_mut().for_each(|a| *a *= mean);
         self.multiply(m, x, v);
         let norm = (0..n)
             .map(|i| (v[i] - t[i]).abs() + (m.source[i] - t[i]).abs())

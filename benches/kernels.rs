@@ -1,0 +1,66 @@
+//! Criterion benchmarks of the hot kernels on the seed sudden port (k-epsilon, 0.05 m/s, 3.8k
+//! cells) in a developed state (200 outer iterations from the potential-flow start):
+//! momentum assembly of U_z, the pressure-correction solve (numeric Cholesky + solve, symbolic
+//! phase reused) and one whole SIMPLE iteration. Run: `cargo bench --bench kernels`; criterion
+//! reports a regression against the previous run.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use geometry::Z;
+use portdamp::case::Case;
+use portdamp::pipeline;
+use solver::gradient::green_gauss;
+use solver::linear::{DirectSolver, Factorisation};
+use solver::matrix::FvMatrix;
+use solver::momentum::{self, MomentumInputs};
+use solver::{Flow, SimpleSolver};
+
+fn developed() -> (SimpleSolver, Flow) {
+    solver::linear::use_single_thread();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
+    let case = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let (mut solver, _) = pipeline::build_solver(&case, 0.05).unwrap();
+    let mut flow = pipeline::starting_flow(&case, &mut solver, 0.05).unwrap();
+    for it in 1..=200 {
+        solver.iterate(&mut flow, it).unwrap();
+    }
+    (solver, flow)
+}
+
+fn kernels(c: &mut Criterion) {
+    let (mut solver, mut flow) = developed();
+    let mesh = &solver.mesh;
+    let grad_u = [green_gauss(mesh, &flow.u[0]), green_gauss(mesh, &flow.u[1])];
+    let grad_p = green_gauss(mesh, &flow.p);
+    let mut m = FvMatrix::zeros(mesh);
+    c.bench_function("momentum assembly U_z (3.8k cells)", |b| {
+        b.iter(|| {
+            let inputs = MomentumInputs {
+                phi: &flow.phi,
+                u: &flow.u,
+                grad_u: [&grad_u[0], &grad_u[1]],
+                grad_p: &grad_p,
+                mu_face: solver.mu_face(),
+                mu_cell: solver.mu_cell(),
+                scheme: solver.settings.convection,
+            };
+            momentum::assemble(mesh, &inputs, Z, &mut m);
+        })
+    });
+    let p_matrix = solver.correction_matrix().clone();
+    let mut direct = DirectSolver::new(mesh, Factorisation::Cholesky);
+    let mut x = vec![0.0; mesh.n_cells()];
+    direct.solve(&p_matrix, &mut x).unwrap(); // symbolic phase, once per mesh
+    c.bench_function("pressure correction solve (3.8k cells)", |b| {
+        b.iter(|| direct.solve(&p_matrix, &mut x).unwrap())
+    });
+    let mut it = 200;
+    c.bench_function("one SIMPLE iteration, k-epsilon (3.8k cells)", |b| {
+        b.iter(|| {
+            it += 1;
+            solver.iterate(&mut flow, it).unwrap()
+        })
+    });
+}
+
+criterion_group!(benches, kernels);
+criterion_main!(benches);
