@@ -62,5 +62,10 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, kernels);
+criterion_group! {
+    name = benches;
+    // 30 samples over 5 s each: tight enough to flag a 5 % regression on a quiet machine.
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(5));
+    targets = kernels
+}
 criterion_main!(benches);

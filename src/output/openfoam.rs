@@ -341,14 +341,14 @@ functions\n{{\n\
     )?;
     let conv_u = match case.solver.convection {
         solver::ConvectionScheme::Upwind => "bounded Gauss upwind",
-        solver::ConvectionScheme::LinearUpwind | solver::ConvectionScheme::LimitedLinearUpwind => {
-            "bounded Gauss linearUpwind grad(U)"
-        }
+        solver::ConvectionScheme::LinearUpwind => "bounded Gauss linearUpwind grad(U)",
+        // portdamp's Barth-Jespersen limited gradient is OpenFOAM's cellLimited Gauss linear 1.
+        solver::ConvectionScheme::LimitedLinearUpwind => "bounded Gauss linearUpwind limited",
         solver::ConvectionScheme::VanLeer => "bounded Gauss vanLeerV",
         solver::ConvectionScheme::Central => "bounded Gauss linear",
     };
     let schemes = format!(
-        "ddtSchemes\n{{\n    default         steadyState;\n}}\n\ngradSchemes\n{{\n    default         Gauss linear;\n}}\n\ndivSchemes\n{{\n    default         none;\n    div(phi,U)      {conv_u};\n    div(phi,k)      bounded Gauss upwind;\n    div(phi,epsilon) bounded Gauss upwind;\n    div((nuEff*dev2(T(grad(U))))) Gauss linear;\n}}\n\nlaplacianSchemes\n{{\n    default         Gauss linear corrected;\n}}\n\ninterpolationSchemes\n{{\n    default         linear;\n}}\n\nsnGradSchemes\n{{\n    default         corrected;\n}}\n\nwallDist\n{{\n    method          meshWave;\n}}\n"
+        "ddtSchemes\n{{\n    default         steadyState;\n}}\n\ngradSchemes\n{{\n    default         Gauss linear;\n    limited         cellLimited Gauss linear 1;\n}}\n\ndivSchemes\n{{\n    default         none;\n    div(phi,U)      {conv_u};\n    div(phi,k)      bounded Gauss upwind;\n    div(phi,epsilon) bounded Gauss upwind;\n    div((nuEff*dev2(T(grad(U))))) Gauss linear;\n}}\n\nlaplacianSchemes\n{{\n    default         Gauss linear corrected;\n}}\n\ninterpolationSchemes\n{{\n    default         linear;\n}}\n\nsnGradSchemes\n{{\n    default         corrected;\n}}\n\nwallDist\n{{\n    method          meshWave;\n}}\n"
     );
     write_atomic(
         &sys.join("fvSchemes"),

@@ -163,24 +163,33 @@ impl BiCgStab {
                 break;
             }
             alpha = rho / r0v;
+            // Fused loops: each vector is read once per update, norms gathered on the way.
+            let mut s_l1 = 0.0;
             for i in 0..n {
                 s[i] = r[i] - alpha * v[i];
                 x[i] += alpha * y[i];
+                s_l1 += s[i].abs();
             }
             report.iterations = it;
-            report.final_residual = residual(s);
+            report.final_residual = s_l1 / norm;
             if report.final_residual <= target {
                 break;
             }
             self.precondition(m, s, y);
             self.multiply(m, y, t);
-            let tt = dot(t, t);
-            omega = if tt > 0.0 { dot(t, s) / tt } else { 0.0 };
+            let (mut tt, mut ts) = (0.0, 0.0);
+            for i in 0..n {
+                tt += t[i] * t[i];
+                ts += t[i] * s[i];
+            }
+            omega = if tt > 0.0 { ts / tt } else { 0.0 };
+            let mut r_l1 = 0.0;
             for i in 0..n {
                 x[i] += omega * y[i];
                 r[i] = s[i] - omega * t[i];
+                r_l1 += r[i].abs();
             }
-            report.final_residual = residual(r);
+            report.final_residual = r_l1 / norm;
             if report.final_residual <= target || !report.final_residual.is_finite() {
                 break;
             }
