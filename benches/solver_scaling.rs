@@ -89,16 +89,9 @@ fn main() {
         );
         points.push((cells.ln(), per_it.ln()));
     }
-    let n = points.len() as f64;
-    let (sx, sy) = points
-        .iter()
-        .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
-    let (mx, my) = (sx / n, sy / n);
-    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |a, p| {
-        (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2))
-    });
+    let (exponent, _) = portdamp::validate::measure::line_fit(&points);
     println!(
         "seconds per iteration ~ cells^{:.2} (least squares, log-log)",
-        sxy / sxx
+        exponent
     );
 }

@@ -12,11 +12,8 @@
 //! pressure is fixed. It is the pressure-correction equation with `D = 1`, so it reuses that
 //! matrix, its symbolic factorisation and its flux correction.
 
-use crate::boundary::Condition;
 use crate::error::SolverError;
-use crate::field::Field;
 use crate::gradient::green_gauss;
-use crate::pressure;
 use crate::simple::{Flow, SimpleSolver};
 use geometry::{R, Z};
 
@@ -34,38 +31,9 @@ impl SimpleSolver {
                 phi[f] = 0.0;
             }
         }
-        let conditions: Vec<Condition> = flow
-            .p
-            .conditions
-            .iter()
-            .map(|c| {
-                if c.is_fixed() {
-                    Condition::FixedValue(0.0)
-                } else {
-                    Condition::ZeroGradient
-                }
-            })
-            .collect();
-        let mut potential = Field::new(mesh, 0.0, conditions);
         let gamma = vec![rho; g.n_faces()];
-        pressure::assemble_correction(
-            mesh,
-            &gamma,
-            &potential,
-            &phi,
-            self.reference_cell,
-            &mut self.correction_matrix,
-        );
-        let mut x = vec![0.0; g.n_cells()];
-        self.pressure_solver
-            .solve(&self.correction_matrix, &mut x)
-            .map_err(|reason| SolverError::LinearSolve {
-                equation: "potential",
-                reason,
-            })?;
-        potential.internal = x;
-        potential.update_boundary(mesh);
-        pressure::correct_flux(mesh, &gamma, &potential, &mut phi);
+        let potential = self.solve_correction(&flow.p, &gamma, &mut phi, "potential")?;
+        let (mesh, g) = (&self.mesh, &self.mesh.mesh);
         let grad = green_gauss(mesh, &potential);
         for c in [Z, R] {
             for i in 0..g.n_cells() {

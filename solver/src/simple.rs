@@ -231,6 +231,45 @@ impl SimpleSolver {
         Flow { u, p, phi, k: None }
     }
 
+    /// Solves `-laplacian(gamma, x) = -div(phi)` for `x` (0 where `p` is fixed, zero gradient
+    /// elsewhere) and corrects `phi` with the same operator, so every cell balances; returns `x`.
+    /// The pressure correction (gamma = rho D^c) and the potential-flow start (gamma = rho) share it.
+    pub(crate) fn solve_correction(
+        &mut self,
+        p: &Field,
+        gamma: &[f64],
+        phi: &mut [f64],
+        equation: &'static str,
+    ) -> Result<Field, SolverError> {
+        let mesh = &self.mesh;
+        let conditions: Vec<Condition> = p
+            .conditions
+            .iter()
+            .map(|c| {
+                if c.is_fixed() {
+                    Condition::FixedValue(0.0)
+                } else {
+                    Condition::ZeroGradient
+                }
+            })
+            .collect();
+        let mut x = Field::new(mesh, 0.0, conditions);
+        pressure::assemble_correction(
+            mesh,
+            gamma,
+            &x,
+            phi,
+            self.reference_cell,
+            &mut self.correction_matrix,
+        );
+        self.pressure_solver
+            .solve(&self.correction_matrix, &mut x.internal)
+            .map_err(|reason| SolverError::LinearSolve { equation, reason })?;
+        x.update_boundary(mesh);
+        pressure::correct_flux(mesh, gamma, &x, phi);
+        Ok(x)
+    }
+
     /// Magnitude of the mass flux through the inlet patch, kg/s per radian.
     fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
         let g = &self.mesh.mesh;
@@ -324,38 +363,9 @@ impl SimpleSolver {
         let continuity = imbalance / self.inlet_flux;
         check(iteration, "p", continuity, &s)?;
         // Pressure correction.
-        let conditions: Vec<Condition> = flow
-            .p
-            .conditions
-            .iter()
-            .map(|c| {
-                if c.is_fixed() {
-                    Condition::FixedValue(0.0)
-                } else {
-                    Condition::ZeroGradient
-                }
-            })
-            .collect();
-        let mut p_corr = Field::new(mesh, 0.0, conditions);
         let gamma = pressure::correction_diffusivity(mesh, rho, &rau_c);
-        pressure::assemble_correction(
-            mesh,
-            &gamma,
-            &p_corr,
-            &phi,
-            self.reference_cell,
-            &mut self.correction_matrix,
-        );
-        let mut x = vec![0.0; g.n_cells()];
-        self.pressure_solver
-            .solve(&self.correction_matrix, &mut x)
-            .map_err(|reason| SolverError::LinearSolve {
-                equation: "p",
-                reason,
-            })?;
-        p_corr.internal = x;
-        p_corr.update_boundary(mesh);
-        pressure::correct_flux(mesh, &gamma, &p_corr, &mut phi);
+        let p_corr = self.solve_correction(&flow.p, &gamma, &mut phi, "p")?;
+        let (mesh, g) = (&self.mesh, &self.mesh.mesh);
         let grad_pc = green_gauss(mesh, &p_corr);
         for c in [Z, R] {
             for i in 0..g.n_cells() {
