@@ -123,6 +123,11 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
             format!("{sudden}\n[solver]\nrelax_u = 1.5\n"),
             "solver.relax_u = 1.5: must lie in (0, 1]",
         ),
+        (
+            "relax-start",
+            format!("{sudden}\n[solver]\nrelax_turbulence_start = 0.0\n"),
+            "solver.relax_turbulence_start = 0: must lie in (0, 1]",
+        ),
     ];
     for (tag, text, needle) in &cases {
         expect_bad_input(tag, text, needle);
