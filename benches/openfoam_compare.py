@@ -14,6 +14,8 @@ portdamp's do.
 
 Usage: python3 benches/openfoam_compare.py [--iterations 5000] [--velocities 0.01 0.05 0.1]
        [--cases cases/seed-sudden.toml cases/seed-conical.toml] [--work /tmp/of-compare]
+       [--repeat 3] [--reuse-openfoam]
+portdamp's figures are those of the median (by time to the answer) of --repeat identical solves.
 Needs: cargo build --release; Debian's openfoam (v1912) with /usr/share/openfoam/etc/bashrc.
 """
 import argparse, csv, json, os, re, subprocess, time
@@ -32,7 +34,7 @@ def settled(values):
     return k
 
 
-def portdamp(case, v, out):
+def portdamp_once(case, v, out):
     t = time.time()
     subprocess.run([BIN, "solve", case, "--velocity", str(v), "--quiet", "--out", out], check=True,
                    env={**os.environ, "RAYON_NUM_THREADS": "1"})
@@ -46,12 +48,22 @@ def portdamp(case, v, out):
     return s, wall
 
 
-def simplefoam(case, v, out, iterations, rho):
-    subprocess.run([BIN, "export-openfoam", case, "--velocity", str(v), "--out", out,
-                    "--iterations", str(iterations)], check=True, stdout=subprocess.DEVNULL)
+def portdamp(case, v, out, repeat):
+    """The run with the median time to the answer of `repeat` identical solves (a shared machine's
+    bursts hit a sub-second run far harder than simpleFoam's minute)."""
+    runs = sorted((portdamp_once(case, v, out) for _ in range(repeat)),
+                  key=lambda r: r[0]["seconds_to_answer"])
+    return runs[len(runs) // 2]
+
+
+def simplefoam(case, v, out, iterations, rho, reuse):
     t = time.time()
-    subprocess.run(["bash", "-c", f". {BASHRC} >/dev/null 2>&1; cd {out} && simpleFoam > log.simpleFoam 2>&1"],
-                   check=True)
+    if not (reuse and os.path.exists(os.path.join(out, "log.simpleFoam"))):
+        subprocess.run([BIN, "export-openfoam", case, "--velocity", str(v), "--out", out,
+                        "--iterations", str(iterations)], check=True, stdout=subprocess.DEVNULL)
+        t = time.time()
+        subprocess.run(["bash", "-c", f". {BASHRC} >/dev/null 2>&1; cd {out} && simpleFoam > log.simpleFoam 2>&1"],
+                       check=True)
     wall = time.time() - t
     text = open(os.path.join(out, "log.simpleFoam")).read()
     steps = re.split(r"\nTime = ", text)[1:]
@@ -87,13 +99,17 @@ def main():
     ap.add_argument("--velocities", type=float, nargs="+", default=[0.01, 0.05, 0.1])
     ap.add_argument("--cases", nargs="+", default=["cases/seed-sudden.toml", "cases/seed-conical.toml"])
     ap.add_argument("--work", default="/tmp/of-compare")
+    ap.add_argument("--repeat", type=int, default=3, help="portdamp solves per point (median kept)")
+    ap.add_argument("--reuse-openfoam", action="store_true",
+                    help="parse an existing log.simpleFoam in the work directory instead of rerunning")
     a = ap.parse_args()
     rows = []
     for case in a.cases:
         for v in a.velocities:
             tag = f"{os.path.basename(case)[:-5]}-{v}"
-            s, pd_wall = portdamp(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "portdamp"))
-            of = simplefoam(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "openfoam"), a.iterations, 1000.0)
+            s, pd_wall = portdamp(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "portdamp"), a.repeat)
+            of = simplefoam(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "openfoam"), a.iterations,
+                            1000.0, a.reuse_openfoam)
             rows.append((tag, s, pd_wall, of, v))
     print("| case | dp_total pd [Pa] | dp_total OF [Pa] | diff | F_z pd [N] | F_z OF [N] | diff | c pd [N s/m] "
           "| to answer: its pd / OF | s pd / OF | ratio | pd to own stop: its, s | ratio |")
