@@ -386,6 +386,20 @@ fn collinear_overlap(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
 mod tests {
     use super::*;
 
+    /// The seed sudden port (cases/seed-sudden.toml).
+    fn seed_sudden() -> Outline {
+        Outline::port(
+            0.16,
+            0.022,
+            0.205,
+            0.0027,
+            0.0027,
+            PortEnd::Sudden,
+            PortEnd::Sudden,
+        )
+        .unwrap()
+    }
+
     fn seed_cone() -> PortEnd {
         PortEnd::Cone {
             half_angle_deg: 30.0,
@@ -395,16 +409,7 @@ mod tests {
 
     #[test]
     fn sudden_port_outline_has_faces_and_sleeves() {
-        let o = Outline::port(
-            0.16,
-            0.022,
-            0.205,
-            0.0027,
-            0.0027,
-            PortEnd::Sudden,
-            PortEnd::Sudden,
-        )
-        .unwrap();
+        let o = seed_sudden();
         assert_eq!(o.top.len(), 6);
         use PatchKind::*;
         assert_eq!(
@@ -416,16 +421,7 @@ mod tests {
 
     #[test]
     fn equivalent_bore_length_of_cones_follows_from_the_area_integral() {
-        let sudden = Outline::port(
-            0.16,
-            0.022,
-            0.205,
-            0.0027,
-            0.0027,
-            PortEnd::Sudden,
-            PortEnd::Sudden,
-        )
-        .unwrap();
+        let sudden = seed_sudden();
         assert!((sudden.bore_equivalent_length().unwrap() - 0.205).abs() < 1e-15);
         // A cone from r_b to r_m over L_c: int r_b^2 / r(z)^2 dz = L_c r_b / r_m (here 11/33).
         let o =

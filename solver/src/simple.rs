@@ -42,6 +42,17 @@ impl Flow {
             .map_or(0.0, |k| 2.0 / 3.0 * rho * k.boundary[b])
     }
 
+    /// Copies `k` into `self.k`, reusing its buffers after the first call.
+    pub fn sync_k(&mut self, k: &Field) {
+        match &mut self.k {
+            Some(own) if own.internal.len() == k.internal.len() => {
+                own.internal.copy_from_slice(&k.internal);
+                own.boundary.copy_from_slice(&k.boundary);
+            }
+            _ => self.k = Some(k.clone()),
+        }
+    }
+
     /// `2/3 rho k` in cell `c`, Pa; 0 in laminar flow.
     pub fn static_pressure_offset_cell(&self, rho: f64, c: usize) -> f64 {
         self.k
@@ -433,8 +444,10 @@ impl SimpleSolver {
             let r = self.iterate(&mut flow, it)?;
             observe(&r);
             history.push(r);
-            // The plane pressures need k (2/3 rho k is inside p); a copy per iteration is cheap.
-            flow.k = self.turbulence.as_ref().map(|ke| ke.k.clone());
+            // The plane pressures need k (2/3 rho k is inside p): copied into flow's own buffer.
+            if let Some(ke) = &self.turbulence {
+                flow.sync_k(&ke.k);
+            }
             let seconds = start.elapsed().as_secs_f64();
             let sample = Sample::of(&self.mesh, &flow, rho, &self.mu_face, it, seconds);
             samples.push(sample);

@@ -267,14 +267,9 @@ impl KEpsilon {
         let mu_t_face = self.face_mu_t(mesh, fluid);
         let face_visc =
             |sigma: f64| -> Vec<f64> { mu_t_face.iter().map(|t| mu + t / sigma).collect() };
-        let controls = KrylovControls::default();
         // Dissipation.
-        let grad_e = gradient_if_read(mesh, &self.epsilon, scheme);
-        let gamma_e = face_visc(c.sigma_eps);
         let m = &mut self.matrix;
-        m.clear();
-        convection(mesh, phi, &self.epsilon, &grad_e, scheme, m);
-        diffusion(mesh, &gamma_e, &self.epsilon, &grad_e, m);
+        transport(mesh, phi, &self.epsilon, &face_visc(c.sigma_eps), scheme, m);
         let (k, e) = (&self.k.internal, &self.epsilon.internal);
         explicit_source(
             m,
@@ -290,29 +285,15 @@ impl KEpsilon {
             m,
             wall_cells.iter().map(|&(cell, _, eps)| (cell, eps)),
         );
-        let res_e = self
-            .solver
-            .solve(m, &mut self.epsilon.internal, &controls)
-            .initial_residual;
-        bound(&mut self.epsilon.internal, self.floors[1]);
-        self.epsilon.update_boundary(mesh);
+        let res_e = solve_bounded(mesh, &mut self.solver, m, &mut self.epsilon, self.floors[1]);
         // Turbulence kinetic energy.
-        let grad_k = gradient_if_read(mesh, &self.k, scheme);
-        let gamma_k = face_visc(c.sigma_k);
         let m = &mut self.matrix;
-        m.clear();
-        convection(mesh, phi, &self.k, &grad_k, scheme, m);
-        diffusion(mesh, &gamma_k, &self.k, &grad_k, m);
+        transport(mesh, phi, &self.k, &face_visc(c.sigma_k), scheme, m);
         let (k, e) = (&self.k.internal, &self.epsilon.internal);
         explicit_source(m, (0..n).map(|i| production[i] * g.cell_volume[i]));
         implicit_source(m, (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]));
         m.relax(relax, k);
-        let res_k = self
-            .solver
-            .solve(m, &mut self.k.internal, &controls)
-            .initial_residual;
-        bound(&mut self.k.internal, self.floors[0]);
-        self.k.update_boundary(mesh);
+        let res_k = solve_bounded(mesh, &mut self.solver, m, &mut self.k, self.floors[0]);
         for (name, r, f) in [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)] {
             if !r.is_finite() || !f.is_finite() {
                 return Err(SolverError::Diverged {
@@ -335,6 +316,39 @@ impl KEpsilon {
 }
 
 /// Imposes `x_c = value` in the listed cells: unit diagonal, zero row off-diagonals.
+/// Clears `m` and adds the transport part of a k or epsilon equation,
+/// `div(phi, psi) - laplacian(gamma, psi)`.
+fn transport(
+    mesh: &FvMesh,
+    phi: &[f64],
+    psi: &Field,
+    gamma: &[f64],
+    scheme: ConvectionScheme,
+    m: &mut FvMatrix,
+) {
+    let grad = gradient_if_read(mesh, psi, scheme);
+    m.clear();
+    convection(mesh, phi, psi, &grad, scheme, m);
+    diffusion(mesh, gamma, psi, &grad, m);
+}
+
+/// Solves `m` for `psi` (BiCGStab-DILU, default controls), floors it at `floor` and refreshes its
+/// boundary values; returns the equation's normalised residual before the solve.
+fn solve_bounded(
+    mesh: &FvMesh,
+    solver: &mut BiCgStab,
+    m: &FvMatrix,
+    psi: &mut Field,
+    floor: f64,
+) -> f64 {
+    let residual = solver
+        .solve(m, &mut psi.internal, &KrylovControls::default())
+        .initial_residual;
+    bound(&mut psi.internal, floor);
+    psi.update_boundary(mesh);
+    residual
+}
+
 /// The cell gradient of `psi` when the convection `scheme` or the non-orthogonal diffusion
 /// correction reads it; empty otherwise (upwind k and epsilon on an orthogonal mesh).
 fn gradient_if_read(mesh: &FvMesh, psi: &Field, scheme: ConvectionScheme) -> Vec<[f64; 2]> {
