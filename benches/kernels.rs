@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the hot kernels on the seed sudden port (k-epsilon, 0.05 m/s, 3.8k
 //! cells) in a developed state (200 outer iterations from the potential-flow start):
 //! momentum assembly of U_z, the pressure-correction solve (numeric Cholesky + solve, symbolic
-//! phase reused) and one whole SIMPLE iteration. Run: `cargo bench --bench kernels`; criterion
+//! phase reused; and multigrid CG to the default relTol) and one whole SIMPLE iteration. Run: `cargo bench --bench kernels`; criterion
 //! reports a regression against the previous run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -9,7 +9,7 @@ use geometry::Z;
 use portdamp::case::Case;
 use portdamp::pipeline;
 use solver::gradient::green_gauss;
-use solver::linear::{DirectSolver, Factorisation};
+use solver::linear::{AmgPcg, DirectSolver, Factorisation};
 use solver::matrix::FvMatrix;
 use solver::momentum::{self, MomentumInputs};
 use solver::{Flow, SimpleSolver};
@@ -52,6 +52,19 @@ fn kernels(c: &mut Criterion) {
     direct.solve(&p_matrix, &mut x).unwrap(); // symbolic phase, once per mesh
     c.bench_function("pressure correction solve (3.8k cells)", |b| {
         b.iter(|| direct.solve(&p_matrix, &mut x).unwrap())
+    });
+    let ni = mesh.n_internal();
+    let mut amg = AmgPcg::new(
+        mesh.n_cells(),
+        &mesh.mesh.owner[..ni],
+        &mesh.mesh.neighbour[..ni],
+    );
+    let tol = solver.settings.pressure_tolerance;
+    c.bench_function("pressure correction solve, multigrid (3.8k cells)", |b| {
+        b.iter(|| {
+            x.fill(0.0);
+            amg.solve(&p_matrix, &mut x, tol, 0.0, 200).unwrap()
+        })
     });
     let mut it = 200;
     c.bench_function("one SIMPLE iteration, k-epsilon (3.8k cells)", |b| {

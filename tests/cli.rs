@@ -128,6 +128,16 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
             format!("{sudden}\n[solver]\nrelax_turbulence_start = 0.0\n"),
             "solver.relax_turbulence_start = 0: must lie in (0, 1]",
         ),
+        (
+            "pressure-tolerance",
+            format!("{sudden}\n[solver]\npressure_tolerance = 1.0\n"),
+            "solver.pressure_tolerance = 1: must lie in (0, 1)",
+        ),
+        (
+            "pressure-solver",
+            format!("{sudden}\n[solver]\npressure_solver = \"gamg\"\n"),
+            "unknown variant `gamg`",
+        ),
     ];
     for (tag, text, needle) in &cases {
         expect_bad_input(tag, text, needle);

@@ -60,6 +60,18 @@ pub enum PressureCoupling {
     Simplec,
 }
 
+/// The linear solver of the pressure correction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureSolverKind {
+    /// Direct below [`crate::linear::MULTIGRID_MIN_CELLS`] cells, multigrid from there on.
+    Auto,
+    /// Sparse Cholesky, exact (every cell balances to round-off).
+    Direct,
+    /// Multigrid-preconditioned CG to `pressure_tolerance`.
+    Multigrid,
+}
+
 /// Controls of the outer SIMPLE loop; serde defaults make every key optional in a case file.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -82,6 +94,10 @@ pub struct SolverSettings {
     pub relax_ramp_iterations: usize,
     /// Pressure-velocity coupling.
     pub coupling: PressureCoupling,
+    /// Linear solver of the pressure correction.
+    pub pressure_solver: PressureSolverKind,
+    /// Relative residual `|r| / |r_0|` the multigrid pressure-correction solve reaches, in (0, 1).
+    pub pressure_tolerance: f64,
     /// Convection scheme for velocity.
     pub convection: ConvectionScheme,
     /// Convection scheme for k and epsilon.
@@ -118,6 +134,11 @@ impl Default for SolverSettings {
             relax_turbulence_start: 0.5,
             relax_ramp_iterations: 50,
             coupling: PressureCoupling::Simplec,
+            pressure_solver: PressureSolverKind::Auto,
+            // OpenFOAM's usual relTol for p. On the sudden port at 35k cells, 0.1 and 0.01 both
+            // converge in the same outer iterations as the exact solve (886, 885, 885) to the
+            // same dp_total (within 1e-6) and cell mass balance 4e-10.
+            pressure_tolerance: 0.1,
             convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,
             divergence_limit: 1e8,

@@ -10,7 +10,7 @@ use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
 use crate::gradient::green_gauss;
-use crate::linear::{BiCgStab, DirectSolver, Factorisation, KrylovControls};
+use crate::linear::{BiCgStab, CorrectionSolver, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::momentum::{self, MomentumInputs};
 use crate::monitor::{Convergence, IntegralMonitor, Sample};
@@ -123,7 +123,7 @@ pub struct SimpleSolver {
     mu_face: Vec<f64>,
     mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
-    pub(crate) pressure_solver: DirectSolver,
+    pub(crate) pressure_solver: CorrectionSolver,
     matrices: [FvMatrix; 2],
     pub(crate) correction_matrix: FvMatrix,
     inlet_flux: f64,
@@ -160,7 +160,7 @@ impl SimpleSolver {
         let n_faces = mesh.mesh.n_faces();
         let n_cells = mesh.n_cells();
         let momentum_solver = BiCgStab::new(&mesh);
-        let pressure_solver = DirectSolver::new(&mesh, Factorisation::Cholesky);
+        let pressure_solver = CorrectionSolver::new(&mesh, &settings);
         let matrices = [FvMatrix::zeros(&mesh), FvMatrix::zeros(&mesh)];
         let correction_matrix = FvMatrix::zeros(&mesh);
         let mut solver = SimpleSolver {

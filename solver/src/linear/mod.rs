@@ -1,20 +1,99 @@
 //! Linear solvers for [`crate::matrix::FvMatrix`] systems.
 //!
 //! - [`direct`]: faer sparse Cholesky / LU on a pattern built once, with the symbolic
-//!   factorisation reused: used for the pressure correction, where an exact solve makes every
-//!   cell balance to round-off.
+//!   factorisation reused: the pressure correction on small meshes, where an exact solve is cheap
+//!   and makes every cell balance to round-off.
+//! - [`amg`]: conjugate gradients preconditioned by aggregation multigrid: the pressure correction
+//!   on large meshes, where the factorisation's n^1.5 cost per outer iteration dominates.
 //! - [`krylov`]: preconditioned BiCGStab with OpenFOAM's diagonal-incomplete-LU (DILU) on the face
 //!   addressing: used for momentum and turbulence, which are diagonally dominant and only need a
 //!   modest residual reduction per outer iteration. Measured on the laminar port with 12k cells,
 //!   the simplicial sparse LU took 63 % of the run; BiCGStab-DILU brings it to a few percent.
 
+pub mod amg;
 pub mod direct;
 pub mod krylov;
 
+pub use amg::{AmgPcg, AmgReport};
 pub use direct::{DirectSolver, Factorisation, SparsePattern};
 pub use krylov::{BiCgStab, KrylovControls};
+
+use crate::fvmesh::FvMesh;
+use crate::matrix::FvMatrix;
+use crate::settings::{PressureSolverKind, SolverSettings};
 
 /// Makes the sparse factorisations single-threaded (for callers that run solves in parallel).
 pub fn use_single_thread() {
     faer::set_global_parallelism(faer::Par::Seq);
+}
+
+/// Meshes with at least this many cells solve the pressure correction by multigrid under
+/// [`PressureSolverKind::Auto`]. Measured on the seed sudden port in a developed state, one core
+/// (`cargo bench --bench pressure_solvers`): at 3.8k cells Cholesky and multigrid (relTol 0.1)
+/// both take 0.65 ms, at 9.8k 2.2-2.7 ms against 1.4-1.8 ms, at 160k 150-175 ms against 35-48 ms.
+pub const MULTIGRID_MIN_CELLS: usize = 8_000;
+
+/// The solver of the symmetric positive-definite correction equations (pressure correction and
+/// potential-flow start).
+#[derive(Debug)]
+pub enum CorrectionSolver {
+    /// Sparse Cholesky, refactorised per solve.
+    Direct(Box<DirectSolver>),
+    /// Multigrid-preconditioned CG to `relative_tolerance`.
+    Multigrid {
+        /// The solver and its hierarchy.
+        amg: Box<AmgPcg>,
+        /// Target `|r| / |r_0|`.
+        relative_tolerance: f64,
+    },
+}
+
+/// Most CG steps of a multigrid correction solve; a solve that has not converged by then is an
+/// error (K-cycle CG reduces the residual about tenfold per step on these matrices).
+const MULTIGRID_MAX_ITERATIONS: usize = 200;
+
+impl CorrectionSolver {
+    /// The solver `settings` ask for on `mesh`.
+    pub fn new(mesh: &FvMesh, settings: &SolverSettings) -> CorrectionSolver {
+        let multigrid = match settings.pressure_solver {
+            PressureSolverKind::Direct => false,
+            PressureSolverKind::Multigrid => true,
+            PressureSolverKind::Auto => mesh.n_cells() >= MULTIGRID_MIN_CELLS,
+        };
+        if multigrid {
+            let ni = mesh.n_internal();
+            let g = &mesh.mesh;
+            CorrectionSolver::Multigrid {
+                amg: Box::new(AmgPcg::new(
+                    mesh.n_cells(),
+                    &g.owner[..ni],
+                    &g.neighbour[..ni],
+                )),
+                relative_tolerance: settings.pressure_tolerance,
+            }
+        } else {
+            CorrectionSolver::Direct(Box::new(DirectSolver::new(mesh, Factorisation::Cholesky)))
+        }
+    }
+
+    /// Solves `m x = m.source` (x holds the initial guess for multigrid).
+    pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64]) -> Result<(), String> {
+        match self {
+            CorrectionSolver::Direct(d) => d.solve(m, x),
+            CorrectionSolver::Multigrid {
+                amg,
+                relative_tolerance,
+            } => {
+                let report = amg.solve(m, x, *relative_tolerance, 0.0, MULTIGRID_MAX_ITERATIONS)?;
+
+                if report.relative_residual > *relative_tolerance {
+                    return Err(format!(
+                        "multigrid CG reached |r|/|r0| = {:.2e} in {} iterations (target {:.1e})",
+                        report.relative_residual, report.iterations, relative_tolerance
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
 }
