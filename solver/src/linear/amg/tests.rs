@@ -1,0 +1,158 @@
+//! Checks of the multigrid solver against dense linear algebra and its mesh-independence.
+
+use super::*;
+use faer::linalg::solvers::Solve;
+use faer::MatMut;
+
+/// The 5-point finite-volume Laplacian of an `nx` x `ny` grid of cells with spacings `hx`,
+/// `hy` (anisotropic when they differ), Dirichlet (p = 0) on the left edge and zero gradient
+/// elsewhere: the shape of the pressure correction of a port with its outlet on one side.
+fn laplacian(nx: usize, ny: usize, hx: f64, hy: f64) -> (Vec<usize>, Vec<usize>, FvMatrix) {
+    let id = |i: usize, j: usize| j * nx + i;
+    let (mut owner, mut neighbour, mut coeff) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..ny {
+        for i in 0..nx {
+            if i + 1 < nx {
+                owner.push(id(i, j));
+                neighbour.push(id(i + 1, j));
+                coeff.push(hy / hx);
+            }
+            if j + 1 < ny {
+                owner.push(id(i, j));
+                neighbour.push(id(i, j + 1));
+                coeff.push(hx / hy);
+            }
+        }
+    }
+    let n = nx * ny;
+    let mut diag = vec![0.0; n];
+    for ((&o, &nb), &a) in owner.iter().zip(&neighbour).zip(&coeff) {
+        diag[o] += a;
+        diag[nb] += a;
+    }
+    for j in 0..ny {
+        diag[id(0, j)] += 2.0 * hy / hx; // boundary face at half a cell
+    }
+    let off: Vec<f64> = coeff.iter().map(|a| -a).collect();
+    // A smooth right-hand side with a sharp feature, like a correction's mass imbalance.
+    let source = (0..n)
+        .map(|c| ((c % nx) as f64 * 0.37).sin() + if c == n / 2 { 10.0 } else { 0.0 })
+        .collect();
+    let m = FvMatrix {
+        diag,
+        upper: off.clone(),
+        lower: off,
+        source,
+    };
+    (owner, neighbour, m)
+}
+
+fn dense_solve(n: usize, owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> Vec<f64> {
+    let mut a = Mat::<f64>::zeros(n, n);
+    for i in 0..n {
+        a[(i, i)] = m.diag[i];
+    }
+    for f in 0..owner.len() {
+        a[(owner[f], neighbour[f])] = m.upper[f];
+        a[(neighbour[f], owner[f])] = m.lower[f];
+    }
+    let mut x = m.source.clone();
+    a.llt(Side::Lower)
+        .unwrap()
+        .solve_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 1));
+    x
+}
+
+#[test]
+fn solution_matches_a_dense_cholesky_solve() {
+    let (nx, ny) = (40, 24);
+    let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.25);
+    let exact = dense_solve(nx * ny, &owner, &neighbour, &m);
+    let mut amg = AmgPcg::new(nx * ny, &owner, &neighbour);
+    let mut x = vec![0.0; nx * ny];
+    let rep = amg.solve(&m, &mut x, 1e-12, 0.0, 200).unwrap();
+    assert!(rep.relative_residual <= 1e-12, "{rep:?}");
+    assert!(amg.n_levels() >= 3, "{:?}", amg.level_sizes());
+    let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for (a, b) in x.iter().zip(&exact) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn coarse_matrices_are_the_galerkin_product() {
+    let (nx, ny) = (30, 20);
+    let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.5);
+    let mut amg = AmgPcg::new(nx * ny, &owner, &neighbour);
+    amg.refill(&m);
+    // Dense A and P (piecewise constant) of the first coarse level, then P^T A P.
+    let level = &amg.levels[0];
+    let (n, nc) = (nx * ny, level.a.n());
+    let mut a = Mat::<f64>::zeros(n, n);
+    for i in 0..n {
+        a[(i, i)] = m.diag[i];
+    }
+    for f in 0..owner.len() {
+        a[(owner[f], neighbour[f])] = m.upper[f];
+        a[(neighbour[f], owner[f])] = m.lower[f];
+    }
+    let mut p = Mat::<f64>::zeros(n, nc);
+    for (i, &g) in level.agg.iter().enumerate() {
+        p[(i, g as usize)] = 1.0;
+    }
+    let galerkin = p.transpose() * &a * &p;
+    let mut coarse = Mat::<f64>::zeros(nc, nc);
+    for i in 0..nc {
+        coarse[(i, i)] = level.a.diag[i];
+        for k in level.a.row(i) {
+            coarse[(i, level.a.col[k] as usize)] += level.a.val[k];
+        }
+    }
+    for i in 0..nc {
+        for j in 0..nc {
+            assert!(
+                (galerkin[(i, j)] - coarse[(i, j)]).abs() < 1e-12,
+                "({i}, {j})"
+            );
+        }
+    }
+    // Every aggregate holds between one and (with joined leftovers) a handful of cells,
+    // and the level is at most half the size of the fine one.
+    let mut size = vec![0usize; nc];
+    level.agg.iter().for_each(|&g| size[g as usize] += 1);
+    assert!(size.iter().all(|&s| (1..=8).contains(&s)), "{size:?}");
+    assert!(2 * nc <= n, "{nc} of {n}");
+}
+
+#[test]
+fn iterations_do_not_grow_with_the_mesh() {
+    // The K-cycle's point: CG iterations to a fixed reduction stay about constant under
+    // refinement (plain-aggregation V-cycles grow with the number of levels).
+    let its = |k: usize| {
+        let (owner, neighbour, m) = laplacian(16 * k, 8 * k, 1.0, 0.5);
+        let n = m.diag.len();
+        let mut amg = AmgPcg::new(n, &owner, &neighbour);
+        let mut x = vec![0.0; n];
+        amg.solve(&m, &mut x, 1e-8, 0.0, 200).unwrap().iterations
+    };
+    let (coarse, fine) = (its(2), its(16));
+    assert!(
+        fine <= coarse + 6,
+        "{coarse} iterations at 32x16, {fine} at 256x128"
+    );
+}
+
+#[test]
+fn a_zero_right_hand_side_returns_at_once_and_breakdown_is_an_error() {
+    let (owner, neighbour, mut m) = laplacian(20, 20, 1.0, 1.0);
+    m.source.fill(0.0);
+    let mut amg = AmgPcg::new(400, &owner, &neighbour);
+    let mut x = vec![0.0; 400];
+    assert_eq!(amg.solve(&m, &mut x, 1e-6, 0.0, 50).unwrap().iterations, 0);
+    // An indefinite matrix (negated) cannot be solved by CG: an error, not a wrong answer.
+    for d in &mut m.diag {
+        *d = -*d;
+    }
+    m.source.fill(1.0);
+    assert!(amg.solve(&m, &mut x, 1e-6, 0.0, 50).is_err());
+}
