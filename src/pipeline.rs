@@ -158,18 +158,25 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
     Ok((solver, mirrored))
 }
 
+/// Length scale of the starting epsilon per narrowest-bore diameter: a quarter of the mixing length
+/// `0.07 d`, about the median over cells of the converged `C_mu^3/4 k^3/2 / eps` on both seed ports
+/// (0.24-0.39 of `0.07 d` at 0.01-0.1 m/s). The converged answer does not depend on it; the
+/// iterations until the inlet pressure settles do: 0.07 d took 109-128 (sudden, 0.01-0.1 m/s) and
+/// 76-95 (conical), this start 56-60 and 72-78, with every seed point still converging.
+const START_LENGTH_PER_BORE_DIAMETER: f64 = 0.25 * 0.07;
+
 /// The state SIMPLE starts from: potential flow with the case's boundary fluxes (OpenFOAM's
 /// `potentialFoam`) and, in turbulent flow, k and epsilon of the inlet's intensity at the local
-/// potential-flow speed with the mixing length `0.07 d` of the narrowest bore (the rule the inlet
-/// default uses, applied where most of the turbulence is made). On the seed sudden port at
-/// 0.05 m/s this start took the solve from 530 to 438 iterations.
+/// potential-flow speed, epsilon with the length scale [`START_LENGTH_PER_BORE_DIAMETER`] of the
+/// narrowest bore (where most of the turbulence is made). On the seed sudden port at 0.05 m/s the
+/// potential-flow start took the solve from 530 to 438 iterations.
 pub fn starting_flow(case: &Case, solver: &mut SimpleSolver, v: f64) -> anyhow::Result<Flow> {
     let mut flow = solver.initial_flow(v);
     solver
         .potential_flow(&mut flow)
         .context("potential-flow start")?;
-    let bore_mixing_length_m = 0.07 * 2.0 * case.outline.r_min();
-    solver.start_turbulence_from(&flow, case.flow.turbulence_intensity, bore_mixing_length_m);
+    let start_length_m = START_LENGTH_PER_BORE_DIAMETER * 2.0 * case.outline.r_min();
+    solver.start_turbulence_from(&flow, case.flow.turbulence_intensity, start_length_m);
     Ok(flow)
 }
 
