@@ -43,6 +43,7 @@ impl SimpleSolver {
         }
         flow.phi = phi;
         self.previous = None;
+        self.grad_u = None;
         Ok(())
     }
 }

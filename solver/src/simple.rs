@@ -128,6 +128,9 @@ pub struct SimpleSolver {
     pub(crate) correction_matrix: FvMatrix,
     inlet_flux: f64,
     pub(crate) previous: Option<(Vec<f64>, Vec<f64>)>,
+    /// Cell gradients of the velocity the last iteration left (k-epsilon reads them, and the next
+    /// iteration's momentum equations): reset with `previous` when a solve starts.
+    pub(crate) grad_u: Option<[Vec<[f64; 2]>; 2]>,
     /// The k-epsilon model, when the flow is turbulent.
     pub turbulence: Option<KEpsilon>,
 }
@@ -177,6 +180,7 @@ impl SimpleSolver {
             correction_matrix,
             inlet_flux: 0.0,
             previous: None,
+            grad_u: None,
             turbulence: None,
             mesh,
         };
@@ -300,7 +304,10 @@ impl SimpleSolver {
         let rho = self.fluid.density_kg_m3;
         let s = self.settings;
         let grad_p = green_gauss(mesh, &flow.p);
-        let grad_u = [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])];
+        let grad_u = match self.grad_u.take() {
+            Some(g) => g,
+            None => [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])],
+        };
         let mut res = [0.0; 2];
         let names = ["U_z", "U_r"];
         for c in [Z, R] {
@@ -392,12 +399,15 @@ impl SimpleSolver {
         flow.phi = phi;
         let interp = pressure::interpolated_flux(mesh, rho, &flow.u);
         self.previous = Some((flow.phi.clone(), interp));
+        // The corrected velocity's gradients: for k-epsilon now and the next momentum predictor.
+        let grad_u = [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])];
         let mut turbulence_residuals = [0.0; 2];
         if let Some(ke) = self.turbulence.as_mut() {
             turbulence_residuals = ke.correct(
                 mesh,
                 &self.fluid,
                 &flow.u,
+                &grad_u,
                 &flow.phi,
                 s.turbulence_convection,
                 s.relax_turbulence_at(iteration),
@@ -416,6 +426,7 @@ impl SimpleSolver {
                 residual: f64::NAN,
             });
         }
+        self.grad_u = Some(grad_u);
         Ok(Residuals {
             iteration,
             u_z: res[Z],
@@ -440,6 +451,7 @@ impl SimpleSolver {
         let start = std::time::Instant::now();
         let rho = self.fluid.density_kg_m3;
         self.previous = None;
+        self.grad_u = None;
         for it in 1..=s.max_iterations {
             let r = self.iterate(&mut flow, it)?;
             observe(&r);

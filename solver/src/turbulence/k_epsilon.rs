@@ -229,14 +229,15 @@ impl KEpsilon {
             .collect()
     }
 
-    /// Solves the epsilon and k equations once for the current flow; returns their normalised
-    /// residuals `[k, epsilon]` and updates `mu_t`.
+    /// Solves the epsilon and k equations once for the current flow (`gu`: the cell gradients of
+    /// `u`); returns their normalised residuals `[k, epsilon]` and updates `mu_t`.
     #[allow(clippy::too_many_arguments)]
     pub fn correct(
         &mut self,
         mesh: &FvMesh,
         fluid: &Fluid,
         u: &[Field; 2],
+        gu: &[Vec<[f64; 2]>; 2],
         phi: &[f64],
         scheme: ConvectionScheme,
         relax: f64,
@@ -247,7 +248,6 @@ impl KEpsilon {
         let mu = fluid.viscosity_pa_s;
         let c = self.constants;
         let n = g.n_cells();
-        let gu = [green_gauss(mesh, &u[Z]), green_gauss(mesh, &u[R])];
         let mut production: Vec<f64> = (0..n)
             .map(|i| {
                 let r = g.cell_centre[i][R];
