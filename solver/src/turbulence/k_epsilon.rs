@@ -332,8 +332,19 @@ fn transport(
     diffusion(mesh, gamma, psi, &grad, m);
 }
 
-/// Solves `m` for `psi` (BiCGStab-DILU, default controls), floors it at `floor` and refreshes its
-/// boundary values; returns the equation's normalised residual before the solve.
+/// Linear-solve controls of k and epsilon: a reduction by 10 per outer iteration (momentum keeps
+/// the default 100). From the length-scale start, on the seed sudden port at 0.01-0.1 m/s, the
+/// inlet pressure settles after 53-56 instead of 56-60 iterations and each costs 5 % fewer
+/// instructions (callgrind); the conical port settles as before (71-78 iterations), and the
+/// answer moves by less than 2e-7.
+const TURBULENCE_SOLVE: KrylovControls = KrylovControls {
+    tolerance: 1e-14,
+    relative_tolerance: 0.1,
+    max_iterations: 500,
+};
+
+/// Solves `m` for `psi` (BiCGStab-DILU, [`TURBULENCE_SOLVE`]), floors it at `floor` and refreshes
+/// its boundary values; returns the equation's normalised residual before the solve.
 fn solve_bounded(
     mesh: &FvMesh,
     solver: &mut BiCgStab,
@@ -342,7 +353,7 @@ fn solve_bounded(
     floor: f64,
 ) -> f64 {
     let residual = solver
-        .solve(m, &mut psi.internal, &KrylovControls::default())
+        .solve(m, &mut psi.internal, &TURBULENCE_SOLVE)
         .initial_residual;
     bound(&mut psi.internal, floor);
     psi.update_boundary(mesh);
