@@ -156,3 +156,35 @@ fn a_zero_right_hand_side_returns_at_once_and_breakdown_is_an_error() {
     m.source.fill(1.0);
     assert!(amg.solve(&m, &mut x, 1e-6, 0.0, 50).is_err());
 }
+
+#[test]
+fn the_last_colour_has_no_residual_after_a_forward_sweep() {
+    // What `restrict_residual_after_sweep` relies on, on every level: rows of the last colour
+    // are not coupled to each other, so the forward sweep that relaxes them last zeroes their
+    // residual.
+    let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
+    let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
+    amg.refill(&m);
+    let mut matrices = vec![&amg.fine];
+    matrices.extend(amg.levels.iter().map(|l| &l.a));
+    for (l, a) in matrices.into_iter().enumerate() {
+        let n = a.n();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+        let mut x = vec![0.0; n];
+        a.gauss_seidel(&b, &mut x, true);
+        let mut r = vec![0.0; n];
+        a.residual(&b, &x, &mut r);
+        let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        let (before, last) = a.order.split_at(a.last_colour_start);
+        assert!(!last.is_empty(), "level {l}");
+        for &i in last {
+            let ri = r[i as usize];
+            assert!(ri.abs() <= 1e-12 * scale, "level {l} row {i}: {ri}");
+        }
+        // ...and the other colours do see a residual (the check is not vacuous).
+        let seen = before
+            .iter()
+            .fold(0.0f64, |s, &i| s.max(r[i as usize].abs()));
+        assert!(seen > 1e-6 * scale, "level {l}");
+    }
+}
