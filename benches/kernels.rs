@@ -1,8 +1,8 @@
 //! Criterion benchmarks of the hot kernels on the seed sudden port (k-epsilon, 0.05 m/s, 3.8k
 //! cells) in a developed state (200 outer iterations from the potential-flow start):
 //! momentum assembly of U_z, the pressure-correction solve (numeric Cholesky + solve, symbolic
-//! phase reused; and multigrid CG to the default relTol) and one whole SIMPLE iteration. Run: `cargo bench --bench kernels`; criterion
-//! reports a regression against the previous run.
+//! phase reused; and multigrid CG to the default relTol) and one whole SIMPLE iteration. Run:
+//! `cargo bench --bench kernels`; criterion reports a regression against the previous run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use geometry::Z;

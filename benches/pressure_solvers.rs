@@ -1,8 +1,9 @@
 //! The pressure-correction solve, direct against multigrid, on the seed sudden port in a developed
 //! state (30 outer iterations from the potential-flow start, k-epsilon, 0.05 m/s), one core, at the
-//! four meshes of `solver_scaling`. Prints, per mesh and solver, the best of five solves of the same
-//! matrix (the shared machine's bursts only ever add time), CG iterations and the final relative
-//! residual. Run: `cargo bench --bench pressure_solvers` (`-- --radial 28 56` for some sizes).
+//! four meshes of `solver_scaling`. Prints, per mesh and solver, the best of repeated solves (5
+//! Cholesky, 15 multigrid) of the same matrix (the shared machine's bursts only ever add time), CG
+//! iterations and the final relative residual. Run: `cargo bench --bench pressure_solvers` (`--
+//! --radial 28 56` for some sizes).
 
 use portdamp::case::Case;
 use portdamp::pipeline;

@@ -519,14 +519,15 @@ fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
     if !(s.tolerance.is_finite() && s.tolerance > 0.0 && s.tolerance < 1.0) {
         return Err(bad("solver.tolerance", s.tolerance, "must lie in (0, 1)"));
     }
+    // Below 1e-10 the CG residual would stall at round-off before reaching it.
     if !(s.pressure_tolerance.is_finite()
-        && s.pressure_tolerance > 0.0
+        && s.pressure_tolerance >= 1e-10
         && s.pressure_tolerance < 1.0)
     {
         return Err(bad(
             "solver.pressure_tolerance",
             s.pressure_tolerance,
-            "must lie in (0, 1)",
+            "must lie in [1e-10, 1)",
         ));
     }
     if !(s.plateau_tolerance.is_finite() && s.plateau_tolerance > 0.0 && s.plateau_tolerance < 1.0)

@@ -131,7 +131,7 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         (
             "pressure-tolerance",
             format!("{sudden}\n[solver]\npressure_tolerance = 1.0\n"),
-            "solver.pressure_tolerance = 1: must lie in (0, 1)",
+            "solver.pressure_tolerance = 1: must lie in [1e-10, 1)",
         ),
         (
             "pressure-solver",

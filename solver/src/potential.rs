@@ -10,7 +10,8 @@
 //!
 //! with `phi_b` the fixed boundary fluxes (inlet, walls, a piston outlet) and `Phi = 0` where the
 //! pressure is fixed. It is the pressure-correction equation with `D = 1`, so it reuses that
-//! matrix, its symbolic factorisation and its flux correction.
+//! matrix, its linear solver (solved to full accuracy: the start is then the same whichever solver
+//! runs) and its flux correction.
 
 use crate::error::SolverError;
 use crate::gradient::green_gauss;
@@ -32,7 +33,7 @@ impl SimpleSolver {
             }
         }
         let gamma = vec![rho; g.n_faces()];
-        let potential = self.solve_correction(&flow.p, &gamma, &mut phi, "potential")?;
+        let potential = self.solve_correction(&flow.p, &gamma, &mut phi, "potential", true)?;
         let (mesh, g) = (&self.mesh, &self.mesh.mesh);
         let grad = green_gauss(mesh, &potential);
         for c in [Z, R] {

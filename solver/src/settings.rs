@@ -135,9 +135,10 @@ impl Default for SolverSettings {
             relax_ramp_iterations: 50,
             coupling: PressureCoupling::Simplec,
             pressure_solver: PressureSolverKind::Auto,
-            // OpenFOAM's usual relTol for p. On the sudden port at 35k cells, 0.1 and 0.01 both
-            // converge in the same outer iterations as the exact solve (886, 885, 885) to the
-            // same dp_total (within 1e-6) and cell mass balance 4e-10.
+            // OpenFOAM's usual relTol for p. On the sudden port at 35k cells (before the epsilon
+            // start length changed), 0.1 and 0.01 both converged in the same outer iterations as
+            // the exact solve (886, 885, 885) to the same dp_total (within 1e-6) and cell mass
+            // balance 4e-10.
             pressure_tolerance: 0.1,
             convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,

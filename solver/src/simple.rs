@@ -248,13 +248,15 @@ impl SimpleSolver {
 
     /// Solves `-laplacian(gamma, x) = -div(phi)` for `x` (0 where `p` is fixed, zero gradient
     /// elsewhere) and corrects `phi` with the same operator, so every cell balances; returns `x`.
-    /// The pressure correction (gamma = rho D^c) and the potential-flow start (gamma = rho) share it.
+    /// The pressure correction (gamma = rho D^c) and the potential-flow start (gamma = rho) share it;
+    /// `full_accuracy` solves beyond the pressure tolerance when the linear solver is iterative.
     pub(crate) fn solve_correction(
         &mut self,
         p: &Field,
         gamma: &[f64],
         phi: &mut [f64],
         equation: &'static str,
+        full_accuracy: bool,
     ) -> Result<Field, SolverError> {
         let mesh = &self.mesh;
         let conditions: Vec<Condition> = p
@@ -278,7 +280,12 @@ impl SimpleSolver {
             &mut self.correction_matrix,
         );
         self.pressure_solver
-            .solve(&self.correction_matrix, &mut x.internal)
+            .solve(
+                mesh,
+                &self.correction_matrix,
+                &mut x.internal,
+                full_accuracy,
+            )
             .map_err(|reason| SolverError::LinearSolve { equation, reason })?;
         x.update_boundary(mesh);
         pressure::correct_flux(mesh, gamma, &x, phi);
@@ -298,7 +305,10 @@ impl SimpleSolver {
         }
     }
 
-    /// One outer iteration; returns its residuals.
+    /// One outer iteration; returns its residuals. It continues from the state the previous
+    /// iteration left (the previous fluxes for Rhie-Chow, the velocity gradients), which
+    /// [`SimpleSolver::solve`] and [`SimpleSolver::potential_flow`] reset: a caller that replaces
+    /// `flow` between iterations must start through one of them.
     pub fn iterate(&mut self, flow: &mut Flow, iteration: usize) -> Result<Residuals, SolverError> {
         let mesh = &self.mesh;
         let rho = self.fluid.density_kg_m3;
@@ -382,7 +392,7 @@ impl SimpleSolver {
         check(iteration, "p", continuity, &s)?;
         // Pressure correction.
         let gamma = pressure::correction_diffusivity(mesh, rho, &rau_c);
-        let p_corr = self.solve_correction(&flow.p, &gamma, &mut phi, "p")?;
+        let p_corr = self.solve_correction(&flow.p, &gamma, &mut phi, "p", false)?;
         let (mesh, g) = (&self.mesh, &self.mesh.mesh);
         let grad_pc = green_gauss(mesh, &p_corr);
         for c in [Z, R] {

@@ -14,7 +14,7 @@ pub mod amg;
 pub mod direct;
 pub mod krylov;
 
-pub use amg::{AmgPcg, AmgReport};
+pub use amg::{AmgError, AmgPcg, AmgReport};
 pub use direct::{DirectSolver, Factorisation, SparsePattern};
 pub use krylov::{BiCgStab, KrylovControls};
 
@@ -29,8 +29,9 @@ pub fn use_single_thread() {
 
 /// Meshes with at least this many cells solve the pressure correction by multigrid under
 /// [`PressureSolverKind::Auto`]. Measured on the seed sudden port in a developed state, one core
-/// (`cargo bench --bench pressure_solvers`): at 3.8k cells Cholesky and multigrid (relTol 0.1)
-/// both take 0.65 ms, at 9.8k 2.2-2.7 ms against 1.4-1.8 ms, at 160k 150-175 ms against 35-48 ms.
+/// (`cargo bench --bench pressure_solvers`, BENCHMARKS.md section 2): at 3.8k cells the Cholesky
+/// is as fast or faster (0.38-0.65 against 0.44-0.67 ms), at 9.8k multigrid (relTol 0.1) is
+/// faster (1.3-2.1 against 2.1-2.9 ms), at 160k 35-48 against 135-176 ms.
 pub const MULTIGRID_MIN_CELLS: usize = 8_000;
 
 /// The solver of the symmetric positive-definite correction equations (pressure correction and
@@ -43,14 +44,21 @@ pub enum CorrectionSolver {
     Multigrid {
         /// The solver and its hierarchy.
         amg: Box<AmgPcg>,
-        /// Target `|r| / |r_0|`.
+        /// Target `|r| / |r_0|` of the pressure correction.
         relative_tolerance: f64,
+        /// Whether a mesh the aggregation cannot coarsen falls back to the direct solver (under
+        /// [`PressureSolverKind::Auto`]) instead of failing.
+        fallback: bool,
     },
 }
 
 /// Most CG steps of a multigrid correction solve; a solve that has not converged by then is an
 /// error (K-cycle CG reduces the residual about tenfold per step on these matrices).
 const MULTIGRID_MAX_ITERATIONS: usize = 200;
+
+/// Target `|r| / |r_0|` of a correction solved to full accuracy (the potential-flow start: once per
+/// solve, so it costs little, and the start is then the same whichever solver runs).
+const FULL_ACCURACY: f64 = 1e-10;
 
 impl CorrectionSolver {
     /// The solver `settings` ask for on `mesh`.
@@ -70,29 +78,50 @@ impl CorrectionSolver {
                     &g.neighbour[..ni],
                 )),
                 relative_tolerance: settings.pressure_tolerance,
+                fallback: settings.pressure_solver == PressureSolverKind::Auto,
             }
         } else {
-            CorrectionSolver::Direct(Box::new(DirectSolver::new(mesh, Factorisation::Cholesky)))
+            CorrectionSolver::direct(mesh)
         }
     }
 
-    /// Solves `m x = m.source` (x holds the initial guess for multigrid).
-    pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64]) -> Result<(), String> {
+    fn direct(mesh: &FvMesh) -> CorrectionSolver {
+        CorrectionSolver::Direct(Box::new(DirectSolver::new(mesh, Factorisation::Cholesky)))
+    }
+
+    /// Solves `m x = m.source` on `mesh` (x holds the initial guess for multigrid), to the
+    /// pressure tolerance or, with `full_accuracy`, to [`FULL_ACCURACY`].
+    pub fn solve(
+        &mut self,
+        mesh: &FvMesh,
+        m: &FvMatrix,
+        x: &mut [f64],
+        full_accuracy: bool,
+    ) -> Result<(), String> {
         match self {
             CorrectionSolver::Direct(d) => d.solve(m, x),
             CorrectionSolver::Multigrid {
                 amg,
                 relative_tolerance,
+                fallback,
             } => {
-                let report = amg.solve(m, x, *relative_tolerance, 0.0, MULTIGRID_MAX_ITERATIONS)?;
-
-                if report.relative_residual > *relative_tolerance {
-                    return Err(format!(
+                let target = if full_accuracy {
+                    FULL_ACCURACY
+                } else {
+                    *relative_tolerance
+                };
+                match amg.solve(m, x, target, 0.0, MULTIGRID_MAX_ITERATIONS) {
+                    Err(AmgError::Coarsening(_)) if *fallback => {
+                        *self = CorrectionSolver::direct(mesh);
+                        self.solve(mesh, m, x, full_accuracy)
+                    }
+                    Err(e) => Err(e.to_string()),
+                    Ok(report) if report.relative_residual > target => Err(format!(
                         "multigrid CG reached |r|/|r0| = {:.2e} in {} iterations (target {:.1e})",
-                        report.relative_residual, report.iterations, relative_tolerance
-                    ));
+                        report.relative_residual, report.iterations, target
+                    )),
+                    Ok(_) => Ok(()),
                 }
-                Ok(())
             }
         }
     }

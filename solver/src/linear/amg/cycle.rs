@@ -35,7 +35,8 @@ pub(crate) fn fine_cycle(
     z: &mut [f64],
 ) {
     if levels.is_empty() {
-        // A mesh no larger than the coarsest level: solve it exactly.
+        // No coarse level (a mesh of at most `COARSEST_CELLS`, or aggregation stalled at once and
+        // the mesh is below `MAX_DENSE_CELLS`): solve it exactly.
         z.copy_from_slice(r);
         let n = z.len();
         coarsest.solve_in_place(MatMut::from_column_major_slice_mut(z, n, 1));

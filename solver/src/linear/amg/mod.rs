@@ -6,20 +6,25 @@
 //! an iteration. This preconditioner costs O(n) per application, and its set-up per solve is one
 //! pass over the coefficients:
 //!
-//! - *Hierarchy*, built once from the first matrix (the pattern never changes and the coefficients
-//!   change smoothly): double pairwise aggregation (Notay 2010, "An aggregation-based algebraic
-//!   multigrid method", ETNA 37): every cell is paired with its unpaired neighbour of strongest
-//!   negative coupling `-a_ij`, then the pairs are paired again the same way, so an aggregate holds
-//!   up to four cells and anisotropic wall cells group along their strong direction (a cell left
-//!   without a free partner joins its strongest neighbour's aggregate, so each pass at least halves
-//!   the level). Levels stop at [`COARSEST_CELLS`].
+//! - *Hierarchy*, built once from the first matrix solved (the pattern never changes; with the
+//!   potential-flow start that matrix is the geometric Laplacian `rho S.S/S.d`, whose anisotropy,
+//!   the cells' aspect ratios, is what the aggregation must follow; `D = V/a_P` of the later
+//!   pressure corrections varies smoothly over the cells): double pairwise aggregation (Notay 2010,
+//!   "An aggregation-based algebraic multigrid method", ETNA 37): every cell is paired with its
+//!   unpaired neighbour of strongest negative coupling `-a_ij`, then the pairs are paired again the
+//!   same way, so an aggregate holds about four cells and anisotropic wall cells group along their
+//!   strong direction. Unlike Notay, cells are visited in index order and a cell left without a
+//!   free partner joins its strongest neighbour's aggregate instead of staying alone (singletons
+//!   slowed the coarsening of the deepest levels to a ratio of 1.2 on the long port). Levels stop
+//!   at [`COARSEST_CELLS`].
 //! - *Coarse matrices*, refilled at every solve: Galerkin `A_c = P^T A P` with piecewise-constant
 //!   `P`, i.e. coefficients summed over the cells of two aggregates (a precomputed position map).
 //! - *Cycle*: one forward Gauss-Seidel sweep before and one backward sweep after the coarse
 //!   correction (a symmetric smoother; rows in multicolour order, see `csr.rs`); on coarse
-//!   levels the correction is itself two steps of flexible CG preconditioned by the next level (Notay & Vassilevski 2008, "Recursive
-//!   Krylov-based multigrid cycles", NLAA 15), which makes plain aggregation converge
-//!   independently of the mesh size; the coarsest level is factorised densely (faer).
+//!   levels the correction is itself up to two steps of flexible CG preconditioned by the next
+//!   level (Notay & Vassilevski 2008, "Recursive Krylov-based multigrid cycles", NLAA 15), which
+//!   makes plain aggregation converge independently of the mesh size; the coarsest level is
+//!   factorised densely (faer).
 //! - *Outer solver*: flexible CG, FCG(1), because the K-cycle is not a fixed linear operator.
 //!
 //! No Rust crate offers AMG on finite-volume matrices (sprs and faer have no multigrid), hence this
@@ -42,13 +47,30 @@ use faer::{Mat, Side};
 
 /// Aggregation stops when a level has no more cells than this; that level is solved densely.
 pub const COARSEST_CELLS: usize = 64;
+/// Largest coarsest level the solver accepts when aggregation stalls above [`COARSEST_CELLS`]:
+/// its dense factor (n^3 / 3 flops per solve) would otherwise outgrow the fine-level work.
+pub const MAX_DENSE_CELLS: usize = 2000;
+
+/// Why an [`AmgPcg`] solve failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AmgError {
+    /// Aggregation stalled with this many cells on the coarsest level (above
+    /// [`MAX_DENSE_CELLS`]): the mesh needs the direct solver.
+    #[error("multigrid coarsening stalled at {0} cells (at most {MAX_DENSE_CELLS} are factorised densely); use solver.pressure_solver = \"direct\"")]
+    Coarsening(usize),
+    /// CG or the coarsest factorisation broke down (the matrix is not positive definite, or
+    /// non-finite values appeared).
+    #[error("multigrid: {0}")]
+    Breakdown(String),
+}
 
 /// Outcome of an [`AmgPcg`] solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AmgReport {
     /// Flexible-CG iterations.
     pub iterations: usize,
-    /// `|b - A x|_2 / |b - A x_0|_2` at the end.
+    /// `|r|_2 / |r_0|_2` at the end, `r` CG's recursively updated residual (equal to `b - A x`
+    /// up to round-off).
     pub relative_residual: f64,
 }
 
@@ -121,8 +143,11 @@ impl AmgPcg {
             finer.restrict_into(&pairs, &position, &mut paired);
             let (quads, n_quads) = paired.pairwise_aggregates();
             let agg: Vec<u32> = pairs.iter().map(|&p| quads[p as usize]).collect();
-            if n_quads * 10 > finer.n() * 9 {
-                break; // aggregation stalled: no strong couplings left to merge
+            if 2 * n_quads > finer.n() {
+                // Coarsening stalled (rows without strong couplings). The K-cycle visits level
+                // l up to 2^l times, so its cost stays bounded only while every level is at most
+                // half the one above it (Notay & Vassilevski 2008, section 4).
+                break;
             }
             let (mut a, position) = finer.galerkin_pattern(&agg, n_quads);
             // The next aggregation reads this level's coefficients.
@@ -169,7 +194,7 @@ impl AmgPcg {
     }
 
     /// The dense Cholesky factor of the coarsest level.
-    fn coarsest_factor(&self) -> Result<Llt<f64>, String> {
+    fn coarsest_factor(&self) -> Result<Llt<f64>, AmgError> {
         let a = self.levels.last().map_or(&self.fine, |l| &l.a);
         let n = a.n();
         let mut dense = Mat::<f64>::zeros(n, n);
@@ -179,9 +204,11 @@ impl AmgPcg {
                 dense[(i, a.col[k] as usize)] += a.val[k];
             }
         }
-        dense
-            .llt(Side::Lower)
-            .map_err(|e| format!("coarsest multigrid level not positive definite: {e:?}"))
+        dense.llt(Side::Lower).map_err(|e| {
+            AmgError::Breakdown(format!(
+                "coarsest multigrid level not positive definite: {e:?}"
+            ))
+        })
     }
 
     /// Solves `m x = m.source` from the guess in `x` until `|r| <= relative_tolerance |r_0|`
@@ -193,8 +220,12 @@ impl AmgPcg {
         relative_tolerance: f64,
         absolute_tolerance: f64,
         max_iterations: usize,
-    ) -> Result<AmgReport, String> {
+    ) -> Result<AmgReport, AmgError> {
         self.refill(m);
+        let coarsest = self.levels.last().map_or(self.fine.n(), |l| l.a.n());
+        if coarsest > MAX_DENSE_CELLS {
+            return Err(AmgError::Coarsening(coarsest));
+        }
         let coarsest = self.coarsest_factor()?;
         let [r, z, p, q] = &mut self.cg;
         self.fine.residual(&m.source, x, r);
@@ -204,7 +235,9 @@ impl AmgPcg {
             relative_residual: 0.0,
         };
         if !r0.is_finite() {
-            return Err(format!("non-finite initial residual {r0}"));
+            return Err(AmgError::Breakdown(format!(
+                "non-finite initial residual {r0}"
+            )));
         }
         if r0 <= absolute_tolerance {
             return Ok(report);
@@ -224,7 +257,7 @@ impl AmgPcg {
             }
             let (pq, pr) = self.fine.multiply_dots(p, q, r);
             if pq.is_nan() || pq <= 0.0 {
-                return Err(format!("multigrid CG broke down (p.Ap = {pq})"));
+                return Err(AmgError::Breakdown(format!("CG broke down (p.Ap = {pq})")));
             }
             let alpha = pr / pq;
             let mut r2 = 0.0;
@@ -239,7 +272,9 @@ impl AmgPcg {
             report.iterations = it;
             report.relative_residual = rn / r0;
             if !rn.is_finite() {
-                return Err(format!("non-finite residual at CG iteration {it}"));
+                return Err(AmgError::Breakdown(format!(
+                    "non-finite residual at CG iteration {it}"
+                )));
             }
             if rn <= target {
                 break;

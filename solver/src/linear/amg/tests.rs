@@ -143,7 +143,7 @@ fn iterations_do_not_grow_with_the_mesh() {
 }
 
 #[test]
-fn a_zero_right_hand_side_returns_at_once_and_breakdown_is_an_error() {
+fn a_zero_right_hand_side_returns_at_once_and_an_indefinite_matrix_is_an_error() {
     let (owner, neighbour, mut m) = laplacian(20, 20, 1.0, 1.0);
     m.source.fill(0.0);
     let mut amg = AmgPcg::new(400, &owner, &neighbour);
@@ -154,7 +154,51 @@ fn a_zero_right_hand_side_returns_at_once_and_breakdown_is_an_error() {
         *d = -*d;
     }
     m.source.fill(1.0);
-    assert!(amg.solve(&m, &mut x, 1e-6, 0.0, 50).is_err());
+    let err = amg.solve(&m, &mut x, 1e-6, 0.0, 50).unwrap_err();
+    assert!(matches!(err, AmgError::Breakdown(_)), "{err}");
+}
+
+#[test]
+fn a_mesh_that_cannot_be_coarsened_is_reported() {
+    // No couplings at all: every cell stays alone, the coarsening stalls at once, and a
+    // coarsest level above MAX_DENSE_CELLS is refused (the caller falls back to the direct
+    // solver) rather than factorised densely at every solve.
+    let n = MAX_DENSE_CELLS + 1;
+    let m = FvMatrix {
+        diag: vec![2.0; n],
+        upper: Vec::new(),
+        lower: Vec::new(),
+        source: vec![1.0; n],
+    };
+    let mut amg = AmgPcg::new(n, &[], &[]);
+    let mut x = vec![0.0; n];
+    assert_eq!(
+        amg.solve(&m, &mut x, 1e-6, 0.0, 50),
+        Err(AmgError::Coarsening(n))
+    );
+}
+
+#[test]
+fn the_fused_restriction_equals_residual_then_restriction() {
+    let (owner, neighbour, m) = laplacian(30, 18, 1.0, 0.4);
+    let n = m.diag.len();
+    let mut amg = AmgPcg::new(n, &owner, &neighbour);
+    amg.refill(&m);
+    let (fine, level) = (&amg.fine, &amg.levels[0]);
+    let mut x = vec![0.0; n];
+    fine.gauss_seidel(&m.source, &mut x, true);
+    let mut fused = vec![0.0; level.a.n()];
+    fine.restrict_residual_after_sweep(&m.source, &x, &level.agg, &mut fused);
+    let mut r = vec![0.0; n];
+    fine.residual(&m.source, &x, &mut r);
+    let mut plain = vec![0.0; level.a.n()];
+    for (i, &g) in level.agg.iter().enumerate() {
+        plain[g as usize] += r[i];
+    }
+    let scale = plain.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    for (a, b) in fused.iter().zip(&plain) {
+        assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+    }
 }
 
 #[test]
