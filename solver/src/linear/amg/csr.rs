@@ -54,10 +54,16 @@ impl Csr {
             .sum()
     }
 
+    /// `(A x)_i`.
+    #[inline(always)]
+    pub(crate) fn row_product(&self, i: usize, x: &[f64]) -> f64 {
+        self.diag[i] * x[i] + self.off_diagonal_product(i, x)
+    }
+
     /// `out = b - A x`.
     pub(crate) fn residual(&self, b: &[f64], x: &[f64], out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
-            *o = b[i] - self.diag[i] * x[i] - self.off_diagonal_product(i, x);
+            *o = b[i] - self.row_product(i, x);
         }
     }
 
@@ -74,7 +80,7 @@ impl Csr {
         coarse.fill(0.0);
         for &i in &self.order[..self.last_colour_start] {
             let i = i as usize;
-            coarse[agg[i] as usize] += b[i] - self.diag[i] * x[i] - self.off_diagonal_product(i, x);
+            coarse[agg[i] as usize] += b[i] - self.row_product(i, x);
         }
     }
 
@@ -82,7 +88,7 @@ impl Csr {
     pub(crate) fn multiply_dots(&self, x: &[f64], out: &mut [f64], y: &[f64]) -> (f64, f64) {
         let (mut xo, mut xy) = (0.0, 0.0);
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.diag[i] * x[i] + self.off_diagonal_product(i, x);
+            *o = self.row_product(i, x);
             xo += x[i] * *o;
             xy += x[i] * y[i];
         }
@@ -144,35 +150,39 @@ impl Csr {
                 continue;
             }
             let strongest = self.row(i).map(|k| -self.val[k]).fold(0.0, f64::max);
-            let partner = self
-                .row(i)
-                .filter(|&k| {
-                    let j = self.col[k] as usize;
-                    agg[j] == FREE && j != i && -self.val[k] >= STRONG_COUPLING * strongest
-                })
-                .max_by(|&a, &b| (-self.val[a]).total_cmp(&-self.val[b]))
-                .map(|k| self.col[k] as usize);
-            if let Some(j) = partner.filter(|_| strongest > 0.0) {
+            // The strongly coupled neighbour with the largest -a_ij among those `eligible`.
+            let strongest_neighbour = |eligible: &dyn Fn(usize) -> bool| {
+                self.row(i)
+                    .filter(|&k| {
+                        -self.val[k] >= STRONG_COUPLING * strongest
+                            && eligible(self.col[k] as usize)
+                    })
+                    .max_by(|&a, &b| (-self.val[a]).total_cmp(&-self.val[b]))
+                    .map(|k| self.col[k] as usize)
+            };
+            let (partner, joined) = if strongest > 0.0 {
+                let partner = strongest_neighbour(&|j| agg[j] == FREE);
+                // No free partner: join the aggregate of the strongest neighbour, so that every
+                // pass at least halves the level (a singleton would slow the coarsening to a
+                // crawl on the coarse levels of a long port).
+                let joined = partner
+                    .is_none()
+                    .then(|| strongest_neighbour(&|_| true).map(|j| agg[j]))
+                    .flatten();
+                (partner, joined)
+            } else {
+                (None, None)
+            };
+            if let Some(j) = partner {
                 agg[i] = count;
                 agg[j] = count;
                 count += 1;
-                continue;
+            } else if let Some(a) = joined {
+                agg[i] = a;
+            } else {
+                agg[i] = count;
+                count += 1;
             }
-            // No free partner: join the aggregate of the strongest neighbour, so that every
-            // pass at least halves the level (a singleton would slow the coarsening to a crawl
-            // on the coarse levels of a long port).
-            let joined = self
-                .row(i)
-                .filter(|&k| -self.val[k] >= STRONG_COUPLING * strongest && strongest > 0.0)
-                .max_by(|&a, &b| (-self.val[a]).total_cmp(&-self.val[b]))
-                .map(|k| agg[self.col[k] as usize]);
-            agg[i] = match joined {
-                Some(a) => a,
-                None => {
-                    count += 1;
-                    count - 1
-                }
-            };
         }
         (agg, count as usize)
     }

@@ -89,7 +89,7 @@ fn coarse_correction(level: &mut Level, rest: &mut [Level], coarsest: &Llt<f64>)
     let (mut gamma, mut alpha2, mut beta) = (0.0, 0.0, 0.0);
     let a = &level.a;
     for i in 0..level.d.len() {
-        let ad = a.diag[i] * level.d[i] + a.off_diagonal_product(i, &level.d);
+        let ad = a.row_product(i, &level.d);
         gamma += level.d[i] * level.v[i];
         alpha2 += level.d[i] * level.w[i];
         beta += level.d[i] * ad;

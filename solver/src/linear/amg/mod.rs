@@ -119,11 +119,6 @@ impl AmgPcg {
         }
     }
 
-    /// Number of levels, the finest included (1 before the first solve).
-    pub fn n_levels(&self) -> usize {
-        1 + self.levels.len()
-    }
-
     /// Cells on every level, finest first.
     pub fn level_sizes(&self) -> Vec<usize> {
         std::iter::once(self.fine.n())

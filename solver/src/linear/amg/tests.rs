@@ -47,7 +47,9 @@ fn laplacian(nx: usize, ny: usize, hx: f64, hy: f64) -> (Vec<usize>, Vec<usize>,
     (owner, neighbour, m)
 }
 
-fn dense_solve(n: usize, owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> Vec<f64> {
+/// `m` as a dense matrix.
+fn dense(owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> Mat<f64> {
+    let n = m.diag.len();
     let mut a = Mat::<f64>::zeros(n, n);
     for i in 0..n {
         a[(i, i)] = m.diag[i];
@@ -56,8 +58,14 @@ fn dense_solve(n: usize, owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> 
         a[(owner[f], neighbour[f])] = m.upper[f];
         a[(neighbour[f], owner[f])] = m.lower[f];
     }
+    a
+}
+
+fn dense_solve(owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> Vec<f64> {
+    let n = m.diag.len();
     let mut x = m.source.clone();
-    a.llt(Side::Lower)
+    dense(owner, neighbour, m)
+        .llt(Side::Lower)
         .unwrap()
         .solve_in_place(MatMut::from_column_major_slice_mut(&mut x, n, 1));
     x
@@ -67,12 +75,12 @@ fn dense_solve(n: usize, owner: &[usize], neighbour: &[usize], m: &FvMatrix) -> 
 fn solution_matches_a_dense_cholesky_solve() {
     let (nx, ny) = (40, 24);
     let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.25);
-    let exact = dense_solve(nx * ny, &owner, &neighbour, &m);
+    let exact = dense_solve(&owner, &neighbour, &m);
     let mut amg = AmgPcg::new(nx * ny, &owner, &neighbour);
     let mut x = vec![0.0; nx * ny];
     let rep = amg.solve(&m, &mut x, 1e-12, 0.0, 200).unwrap();
     assert!(rep.relative_residual <= 1e-12, "{rep:?}");
-    assert!(amg.n_levels() >= 3, "{:?}", amg.level_sizes());
+    assert!(amg.level_sizes().len() >= 3, "{:?}", amg.level_sizes());
     let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for (a, b) in x.iter().zip(&exact) {
         assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
@@ -88,14 +96,7 @@ fn coarse_matrices_are_the_galerkin_product() {
     // Dense A and P (piecewise constant) of the first coarse level, then P^T A P.
     let level = &amg.levels[0];
     let (n, nc) = (nx * ny, level.a.n());
-    let mut a = Mat::<f64>::zeros(n, n);
-    for i in 0..n {
-        a[(i, i)] = m.diag[i];
-    }
-    for f in 0..owner.len() {
-        a[(owner[f], neighbour[f])] = m.upper[f];
-        a[(neighbour[f], owner[f])] = m.lower[f];
-    }
+    let a = dense(&owner, &neighbour, &m);
     let mut p = Mat::<f64>::zeros(n, nc);
     for (i, &g) in level.agg.iter().enumerate() {
         p[(i, g as usize)] = 1.0;
