@@ -31,7 +31,7 @@ pub fn use_single_thread() {
 /// [`PressureSolverKind::Auto`]. Measured on the seed sudden port in a developed state, one core
 /// (`cargo bench --bench pressure_solvers`, BENCHMARKS.md section 2): at 3.8k cells the Cholesky
 /// is as fast or faster (0.38-0.65 against 0.44-0.67 ms), at 9.8k multigrid (relTol 0.1) is
-/// faster (1.3-2.1 against 2.1-2.9 ms), at 160k 35-48 against 135-176 ms.
+/// faster (1.3-2.1 against 2.1-2.9 ms), at 160k 35-48 against 134-176 ms.
 pub const MULTIGRID_MIN_CELLS: usize = 8_000;
 
 /// The solver of the symmetric positive-definite correction equations (pressure correction and
