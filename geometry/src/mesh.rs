@@ -269,15 +269,51 @@ fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 }
 
 /// Signed area (positive when counter-clockwise) and centroid of a polygon.
+///
+/// The shoelace sums run on coordinates relative to the first vertex: in absolute coordinates
+/// each cross product is of size `|x|^2` while the area is `h^2`, so a cell of size h far from
+/// the origin lost `|x|^2 / h^2` in relative accuracy (at z = 0.21 m, r = 0.08 m and h = 0.1 mm
+/// the centroids of exact rectangles were off by up to 5e-6 h, enough to make a quarter of the
+/// faces of a 160k-cell port look non-orthogonal to the solver).
 pub fn polygon_area_centroid<const N: usize>(p: [[f64; 2]; N]) -> (f64, [f64; 2]) {
+    let origin = p[0];
+    let local = |q: [f64; 2]| [q[Z] - origin[Z], q[R] - origin[R]];
     let (mut a2, mut cz, mut cr) = (0.0, 0.0, 0.0);
     for i in 0..N {
-        let (q0, q1) = (p[i], p[(i + 1) % N]);
+        let (q0, q1) = (local(p[i]), local(p[(i + 1) % N]));
         let w = q0[Z] * q1[R] - q1[Z] * q0[R];
         a2 += w;
         cz += (q0[Z] + q1[Z]) * w;
         cr += (q0[R] + q1[R]) * w;
     }
     let area = 0.5 * a2;
-    (area, [cz / (6.0 * area), cr / (6.0 * area)])
+    let mut centre = [0.0; 2];
+    centre[Z] = origin[Z] + cz / (6.0 * area);
+    centre[R] = origin[R] + cr / (6.0 * area);
+    (area, centre)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centroid_of_a_small_cell_far_from_the_origin_is_exact_to_round_off() {
+        // A 0.1 mm square at the far corner of the seed port: the absolute-coordinate shoelace
+        // formula put its centroid 1.3e-7 h off (cancellation of |x|^2 / h^2 = 6e6).
+        let (z0, r0, h) = (0.21, 0.08, 1e-4);
+        let square = [[z0, r0], [z0 + h, r0], [z0 + h, r0 + h], [z0, r0 + h]];
+        let (area, c) = polygon_area_centroid(square);
+        let exact = [(z0 + (z0 + h)) / 2.0, (r0 + (r0 + h)) / 2.0];
+        assert!((area - h * h).abs() < 1e-12 * h * h, "area {area}");
+        assert!((c[Z] - exact[Z]).abs() < 1e-12 * h, "z {}", c[Z] - exact[Z]);
+        assert!((c[R] - exact[R]).abs() < 1e-12 * h, "r {}", c[R] - exact[R]);
+    }
+
+    #[test]
+    fn centroid_of_a_triangle_is_the_vertex_mean() {
+        let (area, c) = polygon_area_centroid([[0.3, 0.1], [0.5, 0.1], [0.3, 0.4]]);
+        assert!((area - 0.03).abs() < 1e-15);
+        assert!((c[Z] - 1.1 / 3.0).abs() < 1e-15 && (c[R] - 0.2).abs() < 1e-15);
+    }
 }

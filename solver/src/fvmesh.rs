@@ -106,3 +106,39 @@ impl FvMesh {
         w * owner_value + (1.0 - w) * neighbour_value
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::{MeshControls, Outline, PortEnd};
+
+    #[test]
+    fn the_rectangular_cells_of_a_fine_square_edged_port_have_no_non_orthogonal_face() {
+        // The seed sudden port is meshed with exact rectangles: T = S - E must vanish on every
+        // face (to the 1e-9 |S| cut), also at 71k cells where cells are 1e3 times smaller than
+        // their distance from the origin (with absolute-coordinate centroids, 18 % of the faces
+        // showed |T| up to 5e-6 |S|).
+        let o = Outline::port(
+            0.16,
+            0.022,
+            0.205,
+            0.0027,
+            0.0027,
+            PortEnd::Sudden,
+            PortEnd::Sudden,
+        )
+        .unwrap();
+        let controls = MeshControls {
+            radial_cells: 80,
+            ..MeshControls::default()
+        };
+        let mesh = FvMesh::new(Mesh::build(&o, &controls).unwrap());
+        assert!(mesh.n_cells() > 50_000, "{} cells", mesh.n_cells());
+        assert!(
+            mesh.is_orthogonal(),
+            "{} of {} faces non-orthogonal",
+            mesh.non_orthogonal_faces.len(),
+            mesh.n_internal()
+        );
+    }
+}
