@@ -30,11 +30,14 @@ impl Field {
 
     /// Re-evaluates the boundary face values from the conditions and the cell values.
     pub fn update_boundary(&mut self, mesh: &FvMesh) {
-        let ni = mesh.n_internal();
-        for (b, value) in self.boundary.iter_mut().enumerate() {
-            let owner = mesh.mesh.owner[ni + b];
-            let (vic, vbc) = self.conditions[b].value_coeffs();
-            *value = vic * self.internal[owner] + vbc;
+        for ((value, condition), &owner) in self
+            .boundary
+            .iter_mut()
+            .zip(&self.conditions)
+            .zip(&mesh.boundary_cells)
+        {
+            let (vic, vbc) = condition.value_coeffs();
+            *value = vic * self.internal[owner as usize] + vbc;
         }
     }
 
@@ -43,8 +46,8 @@ impl Field {
     pub fn face_value(&self, mesh: &FvMesh, f: usize) -> f64 {
         let ni = mesh.n_internal();
         if f < ni {
-            let m = &mesh.mesh;
-            mesh.interpolate(f, self.internal[m.owner[f]], self.internal[m.neighbour[f]])
+            let (o, n) = mesh.cells_of(f);
+            mesh.interpolate(f, self.internal[o], self.internal[n])
         } else {
             self.boundary[f - ni]
         }

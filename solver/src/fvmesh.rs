@@ -24,6 +24,12 @@ pub struct FvMesh {
     pub non_orthogonal: Vec<[f64; 2]>,
     /// Normal distance from the owner centre to each boundary face, m (index `f - n_internal`).
     pub wall_distance: Vec<f64>,
+    /// Owner and neighbour of each internal face as 32-bit cell indices (the mesh keeps usize):
+    /// the face loops stream 8 bytes of addressing a face instead of 16. The mesher stops at
+    /// 2e6 cells ([`geometry::blocks::MAX_CELLS`]), far below 2^32.
+    pub face_cells: Vec<[u32; 2]>,
+    /// Owner cell of each boundary face as a 32-bit index (index `f - n_internal`).
+    pub boundary_cells: Vec<u32>,
     /// Internal faces with a non-orthogonal part (`|T_f| > 1e-9 |S_f|`): the only faces whose
     /// explicit diffusion correction is not zero.
     pub non_orthogonal_faces: Vec<usize>,
@@ -73,7 +79,14 @@ impl FvMesh {
                 non_orthogonal[f][Z].hypot(non_orthogonal[f][R]) > 1e-9 * mesh.face_area[f]
             })
             .collect();
+        let index = |c: usize| u32::try_from(c).expect("cell index fits in u32");
+        let face_cells = (0..ni)
+            .map(|f| [index(mesh.owner[f]), index(mesh.neighbour[f])])
+            .collect();
+        let boundary_cells = mesh.owner[ni..].iter().map(|&c| index(c)).collect();
         FvMesh {
+            face_cells,
+            boundary_cells,
             mesh,
             weight,
             delta,
@@ -97,6 +110,31 @@ impl FvMesh {
     /// Number of internal faces.
     pub fn n_internal(&self) -> usize {
         self.mesh.n_internal()
+    }
+
+    /// Internal faces as `(f, owner, neighbour)`, in face order (sorted by owner).
+    #[inline]
+    pub fn internal_faces(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        self.face_cells
+            .iter()
+            .enumerate()
+            .map(|(f, &[o, n])| (f, o as usize, n as usize))
+    }
+
+    /// Boundary faces as `(b, owner)`, `b = f - n_internal`.
+    #[inline]
+    pub fn boundary_faces(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.boundary_cells
+            .iter()
+            .enumerate()
+            .map(|(b, &o)| (b, o as usize))
+    }
+
+    /// Owner and neighbour of internal face `f`.
+    #[inline]
+    pub fn cells_of(&self, f: usize) -> (usize, usize) {
+        let [o, n] = self.face_cells[f];
+        (o as usize, n as usize)
     }
 
     /// Linear interpolation of a cell quantity to internal face `f`.

@@ -12,13 +12,11 @@ use geometry::{R, Z};
 /// Gradient (d/dz, d/dr) of `field` in every cell.
 pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
     let m = &mesh.mesh;
-    let ni = mesh.n_internal();
-    let (owner, neighbour, s, w) = (&m.owner, &m.neighbour, &m.face_area_vector, &mesh.weight);
+    let (s, w) = (&m.face_area_vector, &mesh.weight);
     let x = &field.internal;
     let mut g = vec![[0.0; 2]; m.n_cells()];
     // Internal faces, linear interpolation; then boundary faces with their boundary values.
-    for f in 0..ni {
-        let (o, n) = (owner[f], neighbour[f]);
+    for (f, o, n) in mesh.internal_faces() {
         let phi_f = w[f] * x[o] + (1.0 - w[f]) * x[n];
         let (fz, fr) = (phi_f * s[f][Z], phi_f * s[f][R]);
         g[o][Z] += fz;
@@ -26,11 +24,10 @@ pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
         g[n][Z] -= fz;
         g[n][R] -= fr;
     }
-    for (b, &phi_f) in field.boundary.iter().enumerate() {
-        let f = ni + b;
-        let o = owner[f];
-        g[o][Z] += phi_f * s[f][Z];
-        g[o][R] += phi_f * s[f][R];
+    let s_boundary = &s[mesh.n_internal()..];
+    for ((b, o), &phi_f) in mesh.boundary_faces().zip(&field.boundary) {
+        g[o][Z] += phi_f * s_boundary[b][Z];
+        g[o][R] += phi_f * s_boundary[b][R];
     }
     for c in 0..m.n_cells() {
         g[c][R] -= x[c] * m.cell_area[c];

@@ -43,9 +43,7 @@ impl FvMatrix {
         for (o, (d, xi)) in out.iter_mut().zip(self.diag.iter().zip(x)) {
             *o = d * xi;
         }
-        let m = &mesh.mesh;
-        for f in 0..mesh.n_internal() {
-            let (p, n) = (m.owner[f], m.neighbour[f]);
+        for (f, p, n) in mesh.internal_faces() {
             out[p] += self.upper[f] * x[n];
             out[n] += self.lower[f] * x[p];
         }
@@ -63,9 +61,7 @@ impl FvMatrix {
     /// `H(x)_P = b_P - sum_N a_N x_N` (per cell, without the diagonal).
     pub fn h_operator(&self, mesh: &FvMesh, x: &[f64]) -> Vec<f64> {
         let mut h = self.source.clone();
-        let m = &mesh.mesh;
-        for f in 0..mesh.n_internal() {
-            let (p, n) = (m.owner[f], m.neighbour[f]);
+        for (f, p, n) in mesh.internal_faces() {
             h[p] -= self.upper[f] * x[n];
             h[n] -= self.lower[f] * x[p];
         }
@@ -75,10 +71,9 @@ impl FvMatrix {
     /// `sum_N |a_N|` per row, for SIMPLEC's consistent coefficient.
     pub fn sum_abs_off_diagonal(&self, mesh: &FvMesh) -> Vec<f64> {
         let mut s = vec![0.0; mesh.n_cells()];
-        let m = &mesh.mesh;
-        for f in 0..mesh.n_internal() {
-            s[m.owner[f]] += self.upper[f].abs();
-            s[m.neighbour[f]] += self.lower[f].abs();
+        for (f, p, n) in mesh.internal_faces() {
+            s[p] += self.upper[f].abs();
+            s[n] += self.lower[f].abs();
         }
         s
     }

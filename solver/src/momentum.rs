@@ -70,24 +70,19 @@ fn stress_transpose(
 ) -> Vec<f64> {
     let g = &mesh.mesh;
     let ni = mesh.n_internal();
+    let s = &g.face_area_vector;
     let mut out = vec![0.0; g.n_cells()];
-    for f in 0..g.n_faces() {
-        let s = g.face_area_vector[f];
-        let o = g.owner[f];
-        let (dz, dr) = if f < ni {
-            let n = g.neighbour[f];
-            (
-                mesh.interpolate(f, grad_u[Z][o][c], grad_u[Z][n][c]),
-                mesh.interpolate(f, grad_u[R][o][c], grad_u[R][n][c]),
-            )
-        } else {
-            (grad_u[Z][o][c], grad_u[R][o][c])
-        };
-        let flux = mu_face[f] * (dz * s[Z] + dr * s[R]);
+    for (f, o, n) in mesh.internal_faces() {
+        let dz = mesh.interpolate(f, grad_u[Z][o][c], grad_u[Z][n][c]);
+        let dr = mesh.interpolate(f, grad_u[R][o][c], grad_u[R][n][c]);
+        let flux = mu_face[f] * (dz * s[f][Z] + dr * s[f][R]);
         out[o] += flux;
-        if f < ni {
-            out[g.neighbour[f]] -= flux;
-        }
+        out[n] -= flux;
+    }
+    for (b, o) in mesh.boundary_faces() {
+        let f = ni + b;
+        let (dz, dr) = (grad_u[Z][o][c], grad_u[R][o][c]);
+        out[o] += mu_face[f] * (dz * s[f][Z] + dr * s[f][R]);
     }
     out
 }

@@ -16,31 +16,36 @@
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
 use crate::matrix::FvMatrix;
-use crate::terms::diffusion;
+use crate::terms::orthogonal_diffusion;
 use geometry::{R, Z};
 
 /// Net mass outflow of every cell, kg/s per radian.
 pub fn net_outflow(mesh: &FvMesh, phi: &[f64]) -> Vec<f64> {
-    let g = &mesh.mesh;
-    let mut out = vec![0.0; g.n_cells()];
-    for f in 0..g.n_faces() {
-        out[g.owner[f]] += phi[f];
-        if f < mesh.n_internal() {
-            out[g.neighbour[f]] -= phi[f];
-        }
+    let mut out = vec![0.0; mesh.n_cells()];
+    for (f, o, n) in mesh.internal_faces() {
+        out[o] += phi[f];
+        out[n] -= phi[f];
+    }
+    let phi_b = &phi[mesh.n_internal()..];
+    for (b, o) in mesh.boundary_faces() {
+        out[o] += phi_b[b];
     }
     out
 }
 
 /// `rho ubar_f . S_f`: the interpolated-velocity flux on every face (boundary: face values).
 pub fn interpolated_flux(mesh: &FvMesh, rho: f64, u: &[Field; 2]) -> Vec<f64> {
-    let g = &mesh.mesh;
-    (0..g.n_faces())
-        .map(|f| {
-            let s = g.face_area_vector[f];
-            rho * (u[Z].face_value(mesh, f) * s[Z] + u[R].face_value(mesh, f) * s[R])
-        })
-        .collect()
+    let s = &mesh.mesh.face_area_vector;
+    let internal = mesh.internal_faces().map(|(f, o, n)| {
+        let uz = mesh.interpolate(f, u[Z].internal[o], u[Z].internal[n]);
+        let ur = mesh.interpolate(f, u[R].internal[o], u[R].internal[n]);
+        rho * (uz * s[f][Z] + ur * s[f][R])
+    });
+    let s_b = &s[mesh.n_internal()..];
+    let boundary = (u[Z].boundary.iter().zip(&u[R].boundary))
+        .zip(s_b)
+        .map(|((uz, ur), s)| rho * (uz * s[Z] + ur * s[R]));
+    internal.chain(boundary).collect()
 }
 
 /// Inputs of the Rhie-Chow flux.
@@ -68,8 +73,7 @@ pub fn rhie_chow_flux(mesh: &FvMesh, x: &RhieChowInputs) -> Vec<f64> {
     let g = &mesh.mesh;
     let ni = mesh.n_internal();
     let mut phi = interpolated_flux(mesh, x.rho, x.u);
-    for f in 0..ni {
-        let (o, n) = (g.owner[f], g.neighbour[f]);
+    for (f, o, n) in mesh.internal_faces() {
         let d_f = mesh.interpolate(f, x.rau[o], x.rau[n]);
         let e = mesh.delta[f];
         let a = mesh.diffusion_factor[f];
@@ -82,11 +86,11 @@ pub fn rhie_chow_flux(mesh: &FvMesh, x: &RhieChowInputs) -> Vec<f64> {
             phi[f] += (1.0 - x.relax_u) * (phi_old[f] - interp_old[f]);
         }
     }
-    for f in ni..g.n_faces() {
-        if !x.pressure_driven[f - ni] {
+    for (b, o) in mesh.boundary_faces() {
+        if !x.pressure_driven[b] {
             continue;
         }
-        let o = g.owner[f];
+        let f = ni + b;
         let s = g.face_area_vector[f];
         let u = [x.u[Z].internal[o], x.u[R].internal[o]];
         let compact = mesh.diffusion_factor[f] * (x.p.boundary[f - ni] - x.p.internal[o]);
@@ -98,17 +102,11 @@ pub fn rhie_chow_flux(mesh: &FvMesh, x: &RhieChowInputs) -> Vec<f64> {
 
 /// Face coefficient `rho D^c_f` of the pressure-correction Laplacian (boundary: owner value).
 pub fn correction_diffusivity(mesh: &FvMesh, rho: f64, rau_c: &[f64]) -> Vec<f64> {
-    let g = &mesh.mesh;
-    (0..g.n_faces())
-        .map(|f| {
-            let o = g.owner[f];
-            if f < mesh.n_internal() {
-                rho * mesh.interpolate(f, rau_c[o], rau_c[g.neighbour[f]])
-            } else {
-                rho * rau_c[o]
-            }
-        })
-        .collect()
+    let internal = mesh
+        .internal_faces()
+        .map(|(f, o, n)| rho * mesh.interpolate(f, rau_c[o], rau_c[n]));
+    let boundary = mesh.boundary_cells.iter().map(|&o| rho * rau_c[o as usize]);
+    internal.chain(boundary).collect()
 }
 
 /// Assembles `-laplacian(rho D^c, p') = -div(phi*)`, pinning `p'` = 0 in `reference_cell` if given.
@@ -121,15 +119,13 @@ pub fn assemble_correction(
     m: &mut FvMatrix,
 ) {
     m.clear();
-    let no_gradient = vec![[0.0; 2]; mesh.n_cells()];
-    diffusion(mesh, gamma, p_corr, &no_gradient, m);
+    orthogonal_diffusion(mesh, gamma, p_corr, m);
     for (b, net) in m.source.iter_mut().zip(net_outflow(mesh, phi_star)) {
         *b -= net;
     }
     if let Some(r) = reference_cell {
-        let g = &mesh.mesh;
-        for f in 0..mesh.n_internal() {
-            if g.owner[f] == r || g.neighbour[f] == r {
+        for (f, o, n) in mesh.internal_faces() {
+            if o == r || n == r {
                 m.upper[f] = 0.0;
                 m.lower[f] = 0.0;
             }
@@ -141,15 +137,13 @@ pub fn assemble_correction(
 
 /// `phi = phi* - rho D^c_f (S.S/S.d)(p'_N - p'_P)`, the same operator as the correction matrix.
 pub fn correct_flux(mesh: &FvMesh, gamma: &[f64], p_corr: &Field, phi: &mut [f64]) {
-    let g = &mesh.mesh;
     let ni = mesh.n_internal();
-    for f in 0..ni {
-        let (o, n) = (g.owner[f], g.neighbour[f]);
+    for (f, o, n) in mesh.internal_faces() {
         phi[f] -= gamma[f] * mesh.diffusion_factor[f] * (p_corr.internal[n] - p_corr.internal[o]);
     }
-    for f in ni..g.n_faces() {
-        let (gic, gbc) = p_corr.conditions[f - ni].gradient_coeffs();
-        let o = g.owner[f];
+    for (b, o) in mesh.boundary_faces() {
+        let (gic, gbc) = p_corr.conditions[b].gradient_coeffs();
+        let f = ni + b;
         phi[f] -= gamma[f] * mesh.diffusion_factor[f] * (gic * p_corr.internal[o] + gbc);
     }
 }

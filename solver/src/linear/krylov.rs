@@ -49,12 +49,10 @@ pub struct KrylovReport {
 /// BiCGStab-DILU workspace bound to a mesh.
 #[derive(Debug, Clone)]
 pub struct BiCgStab {
-    /// Face addressing of the internal faces as u32 (a mesh stays far below 2^32 cells at
-    /// 1.4 kB a cell): the face loops here stream it once per product and per preconditioner
-    /// sweep, and half the index bytes made an outer iteration at 160k cells 4 % faster
-    /// (154 -> 147 and 138 -> 133 ms, results bit-identical); no change at 9.8k.
-    owner: Vec<u32>,
-    neighbour: Vec<u32>,
+    /// The mesh's 32-bit face addressing ([`FvMesh::face_cells`]): the face loops here stream
+    /// it once per product and per preconditioner sweep; half the index bytes of the usize
+    /// addressing made an outer iteration at 160k cells 4 % faster (no change at 9.8k).
+    faces: Vec<[u32; 2]>,
     r_diag: Vec<f64>,
     work: [Vec<f64>; 7],
 }
@@ -67,13 +65,8 @@ impl BiCgStab {
     /// A workspace for matrices on `mesh`.
     pub fn new(mesh: &FvMesh) -> BiCgStab {
         let n = mesh.n_cells();
-        let ni = mesh.n_internal();
         BiCgStab {
-            owner: mesh.mesh.owner[..ni].iter().map(|&c| c as u32).collect(),
-            neighbour: mesh.mesh.neighbour[..ni]
-                .iter()
-                .map(|&c| c as u32)
-                .collect(),
+            faces: mesh.face_cells.clone(),
             r_diag: vec![0.0; n],
             work: std::array::from_fn(|_| vec![0.0; n]),
         }
@@ -83,8 +76,8 @@ impl BiCgStab {
         for i in 0..x.len() {
             out[i] = m.diag[i] * x[i];
         }
-        for f in 0..self.owner.len() {
-            let (p, n) = (self.owner[f] as usize, self.neighbour[f] as usize);
+        for (f, &[p, n]) in self.faces.iter().enumerate() {
+            let (p, n) = (p as usize, n as usize);
             out[p] += m.upper[f] * x[n];
             out[n] += m.lower[f] * x[p];
         }
@@ -95,8 +88,8 @@ impl BiCgStab {
     fn factorise(&mut self, m: &FvMatrix, row_sum: &mut [f64]) {
         self.r_diag.copy_from_slice(&m.diag);
         row_sum.copy_from_slice(&m.diag);
-        for f in 0..self.owner.len() {
-            let (p, n) = (self.owner[f] as usize, self.neighbour[f] as usize);
+        for (f, &[p, n]) in self.faces.iter().enumerate() {
+            let (p, n) = (p as usize, n as usize);
             self.r_diag[n] -= m.upper[f] * m.lower[f] / self.r_diag[p];
             row_sum[p] += m.upper[f];
             row_sum[n] += m.lower[f];
@@ -110,12 +103,12 @@ impl BiCgStab {
         for i in 0..r.len() {
             w[i] = self.r_diag[i] * r[i];
         }
-        for f in 0..self.owner.len() {
-            let (p, n) = (self.owner[f] as usize, self.neighbour[f] as usize);
+        for (f, &[p, n]) in self.faces.iter().enumerate() {
+            let (p, n) = (p as usize, n as usize);
             w[n] -= self.r_diag[n] * m.lower[f] * w[p];
         }
-        for f in (0..self.owner.len()).rev() {
-            let (p, n) = (self.owner[f] as usize, self.neighbour[f] as usize);
+        for (f, &[p, n]) in self.faces.iter().enumerate().rev() {
+            let (p, n) = (p as usize, n as usize);
             w[p] -= self.r_diag[p] * m.upper[f] * w[n];
         }
     }

@@ -25,8 +25,7 @@ pub fn convection(
         ConvectionScheme::LimitedLinearUpwind => barth_jespersen(mesh, psi, grad),
         _ => Vec::new(),
     };
-    for f in 0..ni {
-        let (p, n) = (g.owner[f], g.neighbour[f]);
+    for (f, p, n) in mesh.internal_faces() {
         let flux = phi[f];
         m.diag[p] += flux.max(0.0);
         m.upper[f] += flux.min(0.0);
@@ -64,11 +63,11 @@ pub fn convection(
         m.source[p] -= correction;
         m.source[n] += correction;
     }
-    for f in ni..g.n_faces() {
-        let (vic, vbc) = psi.conditions[f - ni].value_coeffs();
-        let p = g.owner[f];
-        m.diag[p] += phi[f] * vic;
-        m.source[p] -= phi[f] * vbc;
+    let phi_b = &phi[ni..];
+    for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
+        let (vic, vbc) = condition.value_coeffs();
+        m.diag[p] += phi_b[b] * vic;
+        m.source[p] -= phi_b[b] * vbc;
     }
 }
 

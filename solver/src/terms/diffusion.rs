@@ -12,18 +12,34 @@ use geometry::{R, Z};
 /// Adds `-laplacian(gamma, psi)` to `m`; `grad` is the cell gradient of `psi`, read only on
 /// non-orthogonal faces (it may be empty on an orthogonal mesh).
 pub fn diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, grad: &[[f64; 2]], m: &mut FvMatrix) {
-    let g = &mesh.mesh;
-    let ni = mesh.n_internal();
-    for f in 0..ni {
-        let (p, n) = (g.owner[f], g.neighbour[f]);
+    orthogonal_part(mesh, gamma, m);
+    non_orthogonal_correction(mesh, gamma, grad, m);
+    boundary_part(mesh, gamma, psi, m);
+}
+
+/// Adds `-laplacian(gamma, psi)` without the non-orthogonal correction (the pressure
+/// correction's operator, whose correction is dropped as in SIMPLE without non-orthogonal
+/// correctors).
+pub fn orthogonal_diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, m: &mut FvMatrix) {
+    orthogonal_part(mesh, gamma, m);
+    boundary_part(mesh, gamma, psi, m);
+}
+
+/// The implicit `gamma_f (S.S / S.d) (psi_N - psi_P)` on internal faces.
+fn orthogonal_part(mesh: &FvMesh, gamma: &[f64], m: &mut FvMatrix) {
+    for (f, p, n) in mesh.internal_faces() {
         let a = gamma[f] * mesh.diffusion_factor[f];
         m.diag[p] += a;
         m.diag[n] += a;
         m.upper[f] -= a;
         m.lower[f] -= a;
     }
+}
+
+/// The explicit `gamma_f grad(psi)_f . T_f` on the non-orthogonal faces.
+fn non_orthogonal_correction(mesh: &FvMesh, gamma: &[f64], grad: &[[f64; 2]], m: &mut FvMatrix) {
     for &f in &mesh.non_orthogonal_faces {
-        let (p, n) = (g.owner[f], g.neighbour[f]);
+        let (p, n) = mesh.cells_of(f);
         let t = mesh.non_orthogonal[f];
         let gz = mesh.interpolate(f, grad[p][Z], grad[n][Z]);
         let gr = mesh.interpolate(f, grad[p][R], grad[n][R]);
@@ -31,10 +47,15 @@ pub fn diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, grad: &[[f64; 2]], m
         m.source[p] += correction;
         m.source[n] -= correction;
     }
-    for f in ni..g.n_faces() {
-        let (gic, gbc) = psi.conditions[f - ni].gradient_coeffs();
-        let a = gamma[f] * mesh.diffusion_factor[f];
-        let p = g.owner[f];
+}
+
+/// Boundary faces through each condition's gradient coefficients.
+fn boundary_part(mesh: &FvMesh, gamma: &[f64], psi: &Field, m: &mut FvMatrix) {
+    let ni = mesh.n_internal();
+    let (gamma_b, factor_b) = (&gamma[ni..], &mesh.diffusion_factor[ni..]);
+    for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
+        let (gic, gbc) = condition.gradient_coeffs();
+        let a = gamma_b[b] * factor_b[b];
         m.diag[p] -= a * gic;
         m.source[p] += a * gbc;
     }

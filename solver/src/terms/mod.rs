@@ -8,5 +8,5 @@ pub mod diffusion;
 pub mod source;
 
 pub use convection::convection;
-pub use diffusion::diffusion;
+pub use diffusion::{diffusion, orthogonal_diffusion};
 pub use source::{explicit_source, implicit_source};

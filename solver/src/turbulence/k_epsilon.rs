@@ -168,18 +168,13 @@ impl KEpsilon {
     /// not the first cell's, as OpenFOAM's `calculated` nut), `mu_w - mu` on wall-function faces.
     fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
         let rho = fluid.density_kg_m3;
-        let g = &mesh.mesh;
-        let ni = mesh.n_internal();
-        let mut face: Vec<f64> = (0..g.n_faces())
-            .map(|f| {
-                if f < ni {
-                    mesh.interpolate(f, self.mu_t[g.owner[f]], self.mu_t[g.neighbour[f]])
-                } else {
-                    let (k, e) = (self.k.boundary[f - ni], self.epsilon.boundary[f - ni]);
-                    rho * self.constants.c_mu * k * k / e.max(self.floors[1])
-                }
-            })
-            .collect();
+        let internal = mesh
+            .internal_faces()
+            .map(|(f, o, n)| mesh.interpolate(f, self.mu_t[o], self.mu_t[n]));
+        let boundary = self.k.boundary.iter().zip(&self.epsilon.boundary);
+        let boundary =
+            boundary.map(|(&k, &e)| rho * self.constants.c_mu * k * k / e.max(self.floors[1]));
+        let mut face: Vec<f64> = internal.chain(boundary).collect();
         for (w, v) in self.walls.iter().zip(&self.wall_values) {
             face[w.face] = v.mu_wall - fluid.viscosity_pa_s;
         }
@@ -376,11 +371,11 @@ fn fix_values(mesh: &FvMesh, m: &mut FvMatrix, cells: impl Iterator<Item = (usiz
     for (c, v) in cells {
         fixed[c] = Some(v);
     }
-    for f in 0..mesh.n_internal() {
-        if fixed[g.owner[f]].is_some() {
+    for (f, o, n) in mesh.internal_faces() {
+        if fixed[o].is_some() {
             m.upper[f] = 0.0;
         }
-        if fixed[g.neighbour[f]].is_some() {
+        if fixed[n].is_some() {
             m.lower[f] = 0.0;
         }
     }
