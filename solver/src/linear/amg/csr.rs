@@ -17,6 +17,8 @@ pub(crate) struct Csr {
     pub(crate) inv_diag: Vec<f64>,
     /// Rows grouped by colour (no two rows of a colour are coupled); empty until coloured.
     pub(crate) order: Vec<u32>,
+    /// Where the second colour starts in `order` (the end of the first).
+    pub(crate) first_colour_end: usize,
     /// Where the last colour starts in `order`.
     pub(crate) last_colour_start: usize,
 }
@@ -31,6 +33,7 @@ impl Csr {
             diag: vec![0.0; n],
             inv_diag: vec![0.0; n],
             order: Vec::new(),
+            first_colour_end: 0,
             last_colour_start: 0,
         }
     }
@@ -115,6 +118,7 @@ impl Csr {
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.sort_by_key(|&i| colour[i as usize]);
         let last = order.last().map_or(0, |&i| colour[i as usize]);
+        self.first_colour_end = order.partition_point(|&i| colour[i as usize] < 1);
         self.last_colour_start = order.partition_point(|&i| colour[i as usize] < last);
         self.order = order;
     }
@@ -123,6 +127,22 @@ impl Csr {
     pub(crate) fn invert_diagonal(&mut self) {
         for (inv, d) in self.inv_diag.iter_mut().zip(&self.diag) {
             *inv = 1.0 / d;
+        }
+    }
+
+    /// The forward Gauss-Seidel sweep from `x = 0` (x must be zero on entry): the rows of the
+    /// first colour read only zeros, so they take `b_i / a_ii` without their off-diagonal
+    /// product (the same numbers as [`Csr::gauss_seidel`]; half the rows of the checkerboard
+    /// of a quadrilateral mesh).
+    pub(crate) fn forward_sweep_from_zero(&self, b: &[f64], x: &mut [f64]) {
+        let (first, rest) = self.order.split_at(self.first_colour_end);
+        for &i in first {
+            let i = i as usize;
+            x[i] = b[i] * self.inv_diag[i];
+        }
+        for &i in rest {
+            let i = i as usize;
+            x[i] = (b[i] - self.off_diagonal_product(i, x)) * self.inv_diag[i];
         }
     }
 

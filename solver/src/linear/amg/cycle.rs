@@ -43,7 +43,7 @@ pub(crate) fn fine_cycle(
         return;
     }
     z.fill(0.0);
-    fine.gauss_seidel(r, z, true);
+    fine.forward_sweep_from_zero(r, z);
     if let Some((first, rest)) = levels.split_first_mut() {
         fine.restrict_residual_after_sweep(r, z, &first.agg, &mut first.r);
         coarse_correction(first, rest, coarsest);
@@ -121,7 +121,7 @@ fn cycle(level: &mut Level, rest: &mut [Level], coarsest: &Llt<f64>, which: Whic
         Which::W => (&level.w, &mut level.d),
     };
     out.fill(0.0);
-    level.a.gauss_seidel(b, out, true);
+    level.a.forward_sweep_from_zero(b, out);
     let (next, deeper) = rest
         .split_first_mut()
         .expect("cycle runs above the coarsest");

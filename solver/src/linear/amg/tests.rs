@@ -233,3 +233,27 @@ fn the_last_colour_has_no_residual_after_a_forward_sweep() {
         assert!(seen > 1e-6 * scale, "level {l}");
     }
 }
+
+#[test]
+fn the_sweep_from_zero_is_the_full_forward_sweep_on_every_level() {
+    // `forward_sweep_from_zero` skips the first colour's products: those read only zeros, so
+    // the result must be the full sweep's to the bit, and the first colour must be a strict
+    // part of the rows (else nothing is skipped or nothing is smoothed).
+    let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
+    let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
+    amg.refill(&m);
+    let mut matrices = vec![&amg.fine];
+    matrices.extend(amg.levels.iter().map(|l| &l.a));
+    for (l, a) in matrices.into_iter().enumerate() {
+        let n = a.n();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).sin() + 0.1).collect();
+        let (mut full, mut skipped) = (vec![0.0; n], vec![0.0; n]);
+        a.gauss_seidel(&b, &mut full, true);
+        a.forward_sweep_from_zero(&b, &mut skipped);
+        assert_eq!(full, skipped, "level {l}");
+        assert!(
+            a.first_colour_end > 0 && a.first_colour_end < n,
+            "level {l}"
+        );
+    }
+}
