@@ -4,14 +4,20 @@
 //! iteration (the SIMPLE loop's wall time over its iterations, from the solve's history), peak
 //! memory and the exponent b of `seconds per iteration ~ cells^b` (least squares in log-log).
 //!
-//! Run: `cargo bench --bench solver_scaling` (about 15 minutes on one core). Each size runs in a
-//! child process of this binary so its peak resident memory (VmHWM) is its own.
+//! Run: `cargo bench --bench solver_scaling` (about 13 minutes on one core). Each run is a child
+//! process of this binary so its peak resident memory (VmHWM) is its own; each size runs
+//! [`REPEATS`] times and its fastest run is the one printed and fitted (the time per iteration of
+//! identical runs varies by 10-40 % on a shared VM; every run's is printed too).
 //! `cargo bench --bench solver_scaling -- --radial 28` runs one size.
 
 use portdamp::case::Case;
 use portdamp::pipeline;
 
 const RADIAL: [usize; 4] = [28, 56, 80, 120];
+/// Runs per size, the fastest kept: about a minute of repeats for the small meshes, one run of the
+/// largest (7 min). Fewer repeats where the time per iteration is larger can only overstate the
+/// exponent.
+const REPEATS: [usize; 4] = [7, 3, 2, 1];
 
 /// Peak resident memory of this process, bytes (Linux `VmHWM`).
 fn peak_rss_bytes() -> u64 {
@@ -44,6 +50,27 @@ fn run_one(radial: usize) {
     );
 }
 
+/// One child run of `radial`: (cells, iterations, converged, s per iteration, solve s, peak bytes).
+fn run_child(exe: &std::path::Path, radial: usize) -> (f64, String, String, f64, String, f64) {
+    let out = std::process::Command::new(exe)
+        .args(["--radial", &radial.to_string()])
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .expect("the bench binary runs itself");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let f: Vec<&str> = text.split_whitespace().collect();
+    assert!(f.len() >= 6, "child run of --radial {radial} printed {text:?}");
+    let number = |s: &str| s.parse::<f64>().expect("child prints numbers");
+    (
+        number(f[0]),
+        f[1].to_string(),
+        f[2].to_string(),
+        number(f[3]),
+        f[4].to_string(),
+        number(f[5]),
+    )
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--radial") {
@@ -51,39 +78,38 @@ fn main() {
         return;
     }
     println!(
-        "{:>7} {:>8} {:>11} {:>10} {:>14} {:>10} {:>10} {:>12}",
+        "{:>7} {:>8} {:>11} {:>10} {:>14} {:>22} {:>10} {:>10} {:>12}",
         "radial",
         "cells",
         "iterations",
         "converged",
         "ms/iteration",
+        "(every run)",
         "solve s",
         "peak MiB",
         "bytes/cell"
     );
     let exe = std::env::current_exe().unwrap();
     let mut points = Vec::new();
-    for radial in RADIAL {
-        let out = std::process::Command::new(&exe)
-            .args(["--radial", &radial.to_string()])
-            .env("RAYON_NUM_THREADS", "1")
-            .output()
-            .unwrap();
-        let text = String::from_utf8_lossy(&out.stdout);
-        let f: Vec<&str> = text.split_whitespace().collect();
-        let (cells, per_it, peak): (f64, f64, f64) = (
-            f[0].parse().unwrap(),
-            f[3].parse().unwrap(),
-            f[5].parse().unwrap(),
-        );
+    for (radial, repeats) in RADIAL.into_iter().zip(REPEATS) {
+        // The same solve `repeats` times; the fastest run stands for the size (on a shared
+        // machine noise only ever adds time).
+        let runs: Vec<_> = (0..repeats).map(|_| run_child(&exe, radial)).collect();
+        let every: Vec<String> = runs.iter().map(|r| format!("{:.2}", 1e3 * r.3)).collect();
+        let best = runs
+            .iter()
+            .min_by(|a, b| a.3.total_cmp(&b.3))
+            .expect("at least one run");
+        let (cells, iterations, converged, per_it, solve_s, peak) = best;
         println!(
-            "{:>7} {:>8} {:>11} {:>10} {:>14.2} {:>10} {:>10.1} {:>12.0}",
+            "{:>7} {:>8} {:>11} {:>10} {:>14.2} {:>22} {:>10} {:>10.1} {:>12.0}",
             radial,
-            f[0],
-            f[1],
-            f[2],
+            cells,
+            iterations,
+            converged,
             1e3 * per_it,
-            f[4],
+            every.join(" "),
+            solve_s,
             peak / 1048576.0,
             peak / cells
         );
@@ -91,7 +117,7 @@ fn main() {
     }
     let (exponent, _) = portdamp::validate::measure::line_fit(&points);
     println!(
-        "seconds per iteration ~ cells^{:.2} (least squares, log-log)",
+        "seconds per iteration ~ cells^{:.2} (least squares, log-log, fastest run per size)",
         exponent
     );
 }
