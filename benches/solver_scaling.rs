@@ -59,7 +59,10 @@ fn run_child(exe: &std::path::Path, radial: usize) -> (f64, String, String, f64,
         .expect("the bench binary runs itself");
     let text = String::from_utf8_lossy(&out.stdout);
     let f: Vec<&str> = text.split_whitespace().collect();
-    assert!(f.len() >= 6, "child run of --radial {radial} printed {text:?}");
+    assert!(
+        f.len() >= 6,
+        "child run of --radial {radial} printed {text:?}"
+    );
     let number = |s: &str| s.parse::<f64>().expect("child prints numbers");
     (
         number(f[0]),

@@ -119,19 +119,21 @@ impl BiCgStab {
         let mut w = std::mem::take(&mut self.work);
         let [r, r0, p, v, y, s, t] = &mut w;
         self.factorise(m, t);
-        // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|.
+        // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|, with
+        // `A xbar = xbar row_sum`; the residual r = b - A x (also kept as BiCGStab's shadow
+        // residual r0) and its norm in the same pass.
         let mean = x.iter().sum::<f64>() / n as f64;
-        t.iter_mut().for_each(|a| *a *= mean);
         self.multiply(m, x, v);
-        let norm = (0..n)
-            .map(|i| (v[i] - t[i]).abs() + (m.source[i] - t[i]).abs())
-            .sum::<f64>()
-            + 1e-300;
+        let (mut norm, mut r_l1) = (0.0, 0.0);
         for i in 0..n {
+            let a_xbar = t[i] * mean;
+            norm += (v[i] - a_xbar).abs() + (m.source[i] - a_xbar).abs();
             r[i] = m.source[i] - v[i];
+            r0[i] = r[i];
+            r_l1 += r[i].abs();
         }
-        let residual = |r: &[f64]| r.iter().map(|v| v.abs()).sum::<f64>() / norm;
-        let initial = residual(r);
+        let norm = norm + 1e-300;
+        let initial = r_l1 / norm;
         let mut report = KrylovReport {
             iterations: 0,
             initial_residual: initial,
@@ -142,9 +144,6 @@ impl BiCgStab {
             self.work = w;
             return report;
         }
-        r0.copy_from_slice(r);
-        p.fill(0.0);
-        v.fill(0.0);
         let (mut rho, mut alpha, mut omega) = (1.0f64, 1.0f64, 1.0f64);
         for it in 1..=c.max_iterations {
             let rho_new = dot(r0, r);
@@ -153,8 +152,13 @@ impl BiCgStab {
             }
             let beta = (rho_new / rho) * (alpha / omega);
             rho = rho_new;
-            for i in 0..n {
-                p[i] = r[i] + beta * (p[i] - omega * v[i]);
+            if it == 1 {
+                // p = r + beta (p - omega v) with p = v = 0.
+                p.copy_from_slice(r);
+            } else {
+                for i in 0..n {
+                    p[i] = r[i] + beta * (p[i] - omega * v[i]);
+                }
             }
             self.precondition(m, p, y);
             self.multiply(m, y, v);
