@@ -179,4 +179,24 @@ mod tests {
             mesh.n_internal()
         );
     }
+
+    #[test]
+    fn the_32_bit_addressing_is_the_mesh_addressing() {
+        let cone = PortEnd::Cone {
+            half_angle_deg: 30.0,
+            mouth_diameter_m: 0.066,
+        };
+        let o = Outline::port(0.16, 0.022, 0.1, 0.003, 0.003, cone, PortEnd::Sudden).unwrap();
+        let mesh = FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap());
+        let g = &mesh.mesh;
+        assert_eq!(mesh.face_cells.len(), g.n_internal());
+        assert_eq!(mesh.boundary_cells.len(), g.n_faces() - g.n_internal());
+        for (f, o, n) in mesh.internal_faces() {
+            assert_eq!((o, n), (g.owner[f], g.neighbour[f]), "face {f}");
+            assert!(o < n, "face {f}: owner {o} neighbour {n}");
+        }
+        for (b, o) in mesh.boundary_faces() {
+            assert_eq!(o, g.owner[g.n_internal() + b], "boundary face {b}");
+        }
+    }
 }
