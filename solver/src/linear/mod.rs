@@ -58,7 +58,7 @@ const MULTIGRID_MAX_ITERATIONS: usize = 200;
 
 /// Target `|r| / |r_0|` of a correction solved to full accuracy (the potential-flow start: once per
 /// solve, so it costs little, and the start is then the same whichever solver runs).
-const FULL_ACCURACY: f64 = 1e-10;
+pub const FULL_ACCURACY: f64 = 1e-10;
 
 impl CorrectionSolver {
     /// The solver `settings` ask for on `mesh`.
