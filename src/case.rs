@@ -2,7 +2,7 @@
 //!
 //! Parsing is two-staged so that every mistake gets one clear message naming the key, the value
 //! and what is allowed: serde reads a permissive raw form (kind-dependent keys are optional,
-//! unknown keys are refused), then [`Case::from_raw`] checks each value and builds the geometry
+//! unknown keys are refused), then `Case::from_raw` checks each value and builds the geometry
 //! outline and the solver settings. See the README for the reference table of every key.
 
 use geometry::{MeshControls, Outline, PortEnd};

@@ -163,7 +163,7 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
 /// (0.24-0.39 of `0.07 d` at 0.01-0.1 m/s). The converged answer does not depend on it; the
 /// iterations until the inlet pressure settles do: 0.07 d took 109-128 (sudden, 0.01-0.1 m/s) and
 /// 76-95 (conical), this start 56-60 and 72-78, with every seed point still converging.
-const START_LENGTH_PER_BORE_DIAMETER: f64 = 0.25 * 0.07;
+pub const START_LENGTH_PER_BORE_DIAMETER: f64 = 0.25 * 0.07;
 
 /// The state SIMPLE starts from: potential flow with the case's boundary fluxes (OpenFOAM's
 /// `potentialFoam`) and, in turbulent flow, k and epsilon of the inlet's intensity at the local
