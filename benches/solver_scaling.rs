@@ -4,7 +4,7 @@
 //! iteration (the SIMPLE loop's wall time over its iterations, from the solve's history), peak
 //! memory and the exponent b of `seconds per iteration ~ cells^b` (least squares in log-log).
 //!
-//! Run: `cargo bench --bench solver_scaling` (about 13 minutes on one core). Each run is a child
+//! Run: `cargo bench --bench solver_scaling` (10-13 minutes on one core). Each run is a child
 //! process of this binary so its peak resident memory (VmHWM) is its own; each size runs
 //! [`REPEATS`] times and its fastest run is the one printed and fitted (the time per iteration of
 //! identical runs varies by 10-40 % on a shared VM; every run's is printed too).
@@ -15,8 +15,8 @@ use portdamp::pipeline;
 
 const RADIAL: [usize; 4] = [28, 56, 80, 120];
 /// Runs per size, the fastest kept: about a minute of repeats for the small meshes, one run of the
-/// largest (7 min). Fewer repeats where the time per iteration is larger can only overstate the
-/// exponent.
+/// largest (6 min). Fewer repeats where the time per iteration is larger tend to overstate the
+/// exponent (noise only adds time, and the large sizes get fewer chances at a quiet run).
 const REPEATS: [usize; 4] = [7, 3, 2, 1];
 
 /// Peak resident memory of this process, bytes (Linux `VmHWM`).
@@ -60,8 +60,10 @@ fn run_child(exe: &std::path::Path, radial: usize) -> (f64, String, String, f64,
     let text = String::from_utf8_lossy(&out.stdout);
     let f: Vec<&str> = text.split_whitespace().collect();
     assert!(
-        f.len() >= 6,
-        "child run of --radial {radial} printed {text:?}"
+        out.status.success() && f.len() >= 6,
+        "child run of --radial {radial} failed ({}): {text:?} {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
     );
     let number = |s: &str| s.parse::<f64>().expect("child prints numbers");
     (
@@ -81,7 +83,7 @@ fn main() {
         return;
     }
     println!(
-        "{:>7} {:>8} {:>11} {:>10} {:>14} {:>22} {:>10} {:>10} {:>12}",
+        "{:>7} {:>8} {:>11} {:>10} {:>14} {:>36} {:>10} {:>10} {:>12}",
         "radial",
         "cells",
         "iterations",
@@ -98,6 +100,14 @@ fn main() {
         // The same solve `repeats` times; the fastest run stands for the size (on a shared
         // machine noise only ever adds time).
         let runs: Vec<_> = (0..repeats).map(|_| run_child(&exe, radial)).collect();
+        // The runs are the same deterministic solve; only their timing may differ.
+        for r in &runs[1..] {
+            assert_eq!(
+                (r.0, &r.1, &r.2),
+                (runs[0].0, &runs[0].1, &runs[0].2),
+                "repeated runs of --radial {radial} differ in cells, iterations or convergence"
+            );
+        }
         let every: Vec<String> = runs.iter().map(|r| format!("{:.2}", 1e3 * r.3)).collect();
         let best = runs
             .iter()
@@ -105,7 +115,7 @@ fn main() {
             .expect("at least one run");
         let (cells, iterations, converged, per_it, solve_s, peak) = best;
         println!(
-            "{:>7} {:>8} {:>11} {:>10} {:>14.2} {:>22} {:>10} {:>10.1} {:>12.0}",
+            "{:>7} {:>8} {:>11} {:>10} {:>14.2} {:>36} {:>10} {:>10.1} {:>12.0}",
             radial,
             cells,
             iterations,

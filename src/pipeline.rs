@@ -163,11 +163,11 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
 /// (0.24-0.39 of `0.07 d` at 0.01-0.1 m/s). The converged answer does not depend on it; the
 /// iterations until the inlet pressure settles do: 0.07 d took 109-128 (sudden, 0.01-0.1 m/s) and
 /// 76-95 (conical), this start 56-60 and 72-78, with every seed point still converging.
-pub const START_LENGTH_PER_BORE_DIAMETER: f64 = 0.25 * 0.07;
+const START_LENGTH_PER_BORE_DIAMETER: f64 = 0.25 * 0.07;
 
 /// The state SIMPLE starts from: potential flow with the case's boundary fluxes (OpenFOAM's
 /// `potentialFoam`) and, in turbulent flow, k and epsilon of the inlet's intensity at the local
-/// potential-flow speed, epsilon with the length scale [`START_LENGTH_PER_BORE_DIAMETER`] of the
+/// potential-flow speed, epsilon with the length scale `START_LENGTH_PER_BORE_DIAMETER` of the
 /// narrowest bore (where most of the turbulence is made). On the seed sudden port at 0.05 m/s the
 /// potential-flow start took the solve from 530 to 438 iterations.
 pub fn starting_flow(case: &Case, solver: &mut SimpleSolver, v: f64) -> anyhow::Result<Flow> {

@@ -273,7 +273,7 @@ fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 /// The shoelace sums run on coordinates relative to the first vertex: in absolute coordinates
 /// each cross product is of size `|x|^2` while the area is `h^2`, so a cell of size h far from
 /// the origin lost `|x|^2 / h^2` in relative accuracy (at z = 0.21 m, r = 0.08 m and h = 0.1 mm
-/// the centroids of exact rectangles were off by up to 5e-6 h, enough to make a quarter of the
+/// the centroids of exact rectangles were off by up to 5e-6 h, enough to make 28 % of the
 /// faces of a 160k-cell port look non-orthogonal to the solver).
 pub fn polygon_area_centroid<const N: usize>(p: [[f64; 2]; N]) -> (f64, [f64; 2]) {
     let origin = p[0];
@@ -300,7 +300,7 @@ mod tests {
     #[test]
     fn centroid_of_a_small_cell_far_from_the_origin_is_exact_to_round_off() {
         // A 0.1 mm square at the far corner of the seed port: the absolute-coordinate shoelace
-        // formula put its centroid 1.3e-7 h off (cancellation of |x|^2 / h^2 = 6e6).
+        // formula put its centroid 1.3e-7 h off (cancellation of |x|^2 / h^2 = 5e6).
         let (z0, r0, h) = (0.21, 0.08, 1e-4);
         let square = [[z0, r0], [z0 + h, r0], [z0 + h, r0 + h], [z0, r0 + h]];
         let (area, c) = polygon_area_centroid(square);

@@ -30,6 +30,8 @@ impl Field {
 
     /// Re-evaluates the boundary face values from the conditions and the cell values.
     pub fn update_boundary(&mut self, mesh: &FvMesh) {
+        debug_assert_eq!(self.boundary.len(), mesh.boundary_cells.len());
+        debug_assert_eq!(self.conditions.len(), mesh.boundary_cells.len());
         for ((value, condition), &owner) in self
             .boundary
             .iter_mut()

@@ -25,7 +25,7 @@ pub struct FvMesh {
     /// Normal distance from the owner centre to each boundary face, m (index `f - n_internal`).
     pub wall_distance: Vec<f64>,
     /// Owner and neighbour of each internal face as 32-bit cell indices (the mesh keeps usize):
-    /// the face loops stream 8 bytes of addressing a face instead of 16. The mesher stops at
+    /// the per-iteration face loops stream 8 bytes of addressing a face instead of 16. The mesher stops at
     /// 2e6 cells ([`geometry::blocks::MAX_CELLS`]), far below 2^32.
     pub face_cells: Vec<[u32; 2]>,
     /// Owner cell of each boundary face as a 32-bit index (index `f - n_internal`).

@@ -25,6 +25,7 @@ pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
         g[n][R] -= fr;
     }
     let s_boundary = &s[mesh.n_internal()..];
+    debug_assert_eq!(field.boundary.len(), mesh.boundary_cells.len());
     for ((b, o), &phi_f) in mesh.boundary_faces().zip(&field.boundary) {
         g[o][Z] += phi_f * s_boundary[b][Z];
         g[o][R] += phi_f * s_boundary[b][R];

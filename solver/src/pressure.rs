@@ -42,6 +42,8 @@ pub fn interpolated_flux(mesh: &FvMesh, rho: f64, u: &[Field; 2]) -> Vec<f64> {
         rho * (uz * s[f][Z] + ur * s[f][R])
     });
     let s_b = &s[mesh.n_internal()..];
+    debug_assert_eq!(u[Z].boundary.len(), mesh.boundary_cells.len());
+    debug_assert_eq!(u[R].boundary.len(), mesh.boundary_cells.len());
     let boundary = (u[Z].boundary.iter().zip(&u[R].boundary))
         .zip(s_b)
         .map(|((uz, ur), s)| rho * (uz * s[Z] + ur * s[R]));

@@ -58,7 +58,7 @@ const MULTIGRID_MAX_ITERATIONS: usize = 200;
 
 /// Target `|r| / |r_0|` of a correction solved to full accuracy (the potential-flow start: once per
 /// solve, so it costs little, and the start is then the same whichever solver runs).
-pub const FULL_ACCURACY: f64 = 1e-10;
+const FULL_ACCURACY: f64 = 1e-10;
 
 impl CorrectionSolver {
     /// The solver `settings` ask for on `mesh`.
@@ -90,7 +90,7 @@ impl CorrectionSolver {
     }
 
     /// Solves `m x = m.source` on `mesh` (x holds the initial guess for multigrid), to the
-    /// pressure tolerance or, with `full_accuracy`, to [`FULL_ACCURACY`].
+    /// pressure tolerance or, with `full_accuracy`, to 1e-10 (`FULL_ACCURACY`).
     pub fn solve(
         &mut self,
         mesh: &FvMesh,

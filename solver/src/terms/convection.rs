@@ -64,6 +64,7 @@ pub fn convection(
         m.source[n] += correction;
     }
     let phi_b = &phi[ni..];
+    debug_assert_eq!(psi.conditions.len(), mesh.boundary_cells.len());
     for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
         let (vic, vbc) = condition.value_coeffs();
         m.diag[p] += phi_b[b] * vic;

@@ -52,6 +52,7 @@ fn non_orthogonal_correction(mesh: &FvMesh, gamma: &[f64], grad: &[[f64; 2]], m:
 /// Boundary faces through each condition's gradient coefficients.
 fn boundary_part(mesh: &FvMesh, gamma: &[f64], psi: &Field, m: &mut FvMatrix) {
     let ni = mesh.n_internal();
+    debug_assert_eq!(psi.conditions.len(), mesh.boundary_cells.len());
     let (gamma_b, factor_b) = (&gamma[ni..], &mesh.diffusion_factor[ni..]);
     for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
         let (gic, gbc) = condition.gradient_coeffs();

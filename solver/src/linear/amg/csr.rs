@@ -135,6 +135,10 @@ impl Csr {
     /// product (the same numbers as [`Csr::gauss_seidel`]; half the rows of the checkerboard
     /// of a quadrilateral mesh).
     pub(crate) fn forward_sweep_from_zero(&self, b: &[f64], x: &mut [f64]) {
+        debug_assert!(
+            x.iter().all(|&v| v == 0.0),
+            "the sweep from zero needs x = 0"
+        );
         let (first, rest) = self.order.split_at(self.first_colour_end);
         for &i in first {
             let i = i as usize;

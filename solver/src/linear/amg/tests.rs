@@ -250,7 +250,8 @@ fn the_sweep_from_zero_is_the_full_forward_sweep_on_every_level() {
         let (mut full, mut skipped) = (vec![0.0; n], vec![0.0; n]);
         a.gauss_seidel(&b, &mut full, true);
         a.forward_sweep_from_zero(&b, &mut skipped);
-        assert_eq!(full, skipped, "level {l}");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&full), bits(&skipped), "level {l}");
         assert!(
             a.first_colour_end > 0 && a.first_colour_end < n,
             "level {l}"
