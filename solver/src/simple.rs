@@ -339,7 +339,7 @@ impl SimpleSolver {
             let controls = KrylovControls::default();
             let rep = self
                 .momentum_solver
-                .solve(m, &mut flow.u[c].internal, &controls);
+                .solve(&self.mesh, m, &mut flow.u[c].internal, &controls);
             // The solver's initial residual is the equation's normalised residual (OpenFOAM's).
             res[c] = rep.initial_residual;
             if !rep.final_residual.is_finite() {

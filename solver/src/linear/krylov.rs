@@ -46,13 +46,11 @@ pub struct KrylovReport {
     pub final_residual: f64,
 }
 
-/// BiCGStab-DILU workspace bound to a mesh.
+/// BiCGStab-DILU workspace sized for a mesh. Its face loops read the mesh's 32-bit addressing
+/// ([`FvMesh::face_cells`]): half the index bytes of the usize addressing made an outer
+/// iteration at 160k cells 4 % faster (no change at 9.8k).
 #[derive(Debug, Clone)]
 pub struct BiCgStab {
-    /// The mesh's 32-bit face addressing ([`FvMesh::face_cells`]): the face loops here stream
-    /// it once per product and per preconditioner sweep; half the index bytes of the usize
-    /// addressing made an outer iteration at 160k cells 4 % faster (no change at 9.8k).
-    faces: Vec<[u32; 2]>,
     r_diag: Vec<f64>,
     work: [Vec<f64>; 7],
 }
@@ -66,17 +64,16 @@ impl BiCgStab {
     pub fn new(mesh: &FvMesh) -> BiCgStab {
         let n = mesh.n_cells();
         BiCgStab {
-            faces: mesh.face_cells.clone(),
             r_diag: vec![0.0; n],
             work: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
 
-    fn multiply(&self, m: &FvMatrix, x: &[f64], out: &mut [f64]) {
+    fn multiply(faces: &[[u32; 2]], m: &FvMatrix, x: &[f64], out: &mut [f64]) {
         for i in 0..x.len() {
             out[i] = m.diag[i] * x[i];
         }
-        for (f, &[p, n]) in self.faces.iter().enumerate() {
+        for (f, &[p, n]) in faces.iter().enumerate() {
             let (p, n) = (p as usize, n as usize);
             out[p] += m.upper[f] * x[n];
             out[n] += m.lower[f] * x[p];
@@ -85,10 +82,10 @@ impl BiCgStab {
 
     /// DILU reciprocal diagonal into `r_diag`, and the row sums of `m` into `row_sum` (the same
     /// face loop), so `A xbar = xbar row_sum` for the residual normalisation costs no product.
-    fn factorise(&mut self, m: &FvMatrix, row_sum: &mut [f64]) {
+    fn factorise(&mut self, faces: &[[u32; 2]], m: &FvMatrix, row_sum: &mut [f64]) {
         self.r_diag.copy_from_slice(&m.diag);
         row_sum.copy_from_slice(&m.diag);
-        for (f, &[p, n]) in self.faces.iter().enumerate() {
+        for (f, &[p, n]) in faces.iter().enumerate() {
             let (p, n) = (p as usize, n as usize);
             self.r_diag[n] -= m.upper[f] * m.lower[f] / self.r_diag[p];
             row_sum[p] += m.upper[f];
@@ -99,31 +96,38 @@ impl BiCgStab {
         }
     }
 
-    fn precondition(&self, m: &FvMatrix, r: &[f64], w: &mut [f64]) {
+    fn precondition(&self, faces: &[[u32; 2]], m: &FvMatrix, r: &[f64], w: &mut [f64]) {
         for i in 0..r.len() {
             w[i] = self.r_diag[i] * r[i];
         }
-        for (f, &[p, n]) in self.faces.iter().enumerate() {
+        for (f, &[p, n]) in faces.iter().enumerate() {
             let (p, n) = (p as usize, n as usize);
             w[n] -= self.r_diag[n] * m.lower[f] * w[p];
         }
-        for (f, &[p, n]) in self.faces.iter().enumerate().rev() {
+        for (f, &[p, n]) in faces.iter().enumerate().rev() {
             let (p, n) = (p as usize, n as usize);
             w[p] -= self.r_diag[p] * m.upper[f] * w[n];
         }
     }
 
-    /// Solves `m x = m.source` from the initial guess in `x`.
-    pub fn solve(&mut self, m: &FvMatrix, x: &mut [f64], c: &KrylovControls) -> KrylovReport {
+    /// Solves `m x = m.source` (a matrix on `mesh`) from the initial guess in `x`.
+    pub fn solve(
+        &mut self,
+        mesh: &FvMesh,
+        m: &FvMatrix,
+        x: &mut [f64],
+        c: &KrylovControls,
+    ) -> KrylovReport {
         let n = x.len();
+        let faces = &mesh.face_cells;
         let mut w = std::mem::take(&mut self.work);
         let [r, r0, p, v, y, s, t] = &mut w;
-        self.factorise(m, t);
+        self.factorise(faces, m, t);
         // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|, with
         // `A xbar = xbar row_sum`; the residual r = b - A x (also kept as BiCGStab's shadow
         // residual r0) and its norm in the same pass.
         let mean = x.iter().sum::<f64>() / n as f64;
-        self.multiply(m, x, v);
+        Self::multiply(faces, m, x, v);
         let (mut norm, mut r_l1) = (0.0, 0.0);
         for i in 0..n {
             let a_xbar = t[i] * mean;
@@ -160,8 +164,8 @@ impl BiCgStab {
                     p[i] = r[i] + beta * (p[i] - omega * v[i]);
                 }
             }
-            self.precondition(m, p, y);
-            self.multiply(m, y, v);
+            self.precondition(faces, m, p, y);
+            Self::multiply(faces, m, y, v);
             let r0v = dot(r0, v);
             if r0v == 0.0 {
                 break;
@@ -179,8 +183,8 @@ impl BiCgStab {
             if report.final_residual <= target {
                 break;
             }
-            self.precondition(m, s, y);
-            self.multiply(m, y, t);
+            self.precondition(faces, m, s, y);
+            Self::multiply(faces, m, y, t);
             let (mut tt, mut ts) = (0.0, 0.0);
             for i in 0..n {
                 tt += t[i] * t[i];
@@ -247,7 +251,7 @@ mod tests {
             relative_tolerance: 0.0,
             max_iterations: 2000,
         };
-        let rep = BiCgStab::new(&mesh).solve(&m, &mut x, &controls);
+        let rep = BiCgStab::new(&mesh).solve(&mesh, &m, &mut x, &controls);
         let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let err = x
             .iter()

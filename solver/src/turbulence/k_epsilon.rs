@@ -348,7 +348,7 @@ fn solve_bounded(
     floor: f64,
 ) -> f64 {
     let residual = solver
-        .solve(m, &mut psi.internal, &TURBULENCE_SOLVE)
+        .solve(mesh, m, &mut psi.internal, &TURBULENCE_SOLVE)
         .initial_residual;
     bound(&mut psi.internal, floor);
     psi.update_boundary(mesh);

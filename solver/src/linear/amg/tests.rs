@@ -202,17 +202,29 @@ fn the_fused_restriction_equals_residual_then_restriction() {
     }
 }
 
+/// The hierarchy built from a 36 x 20 Laplacian of aspect 0.3 (several levels, more than two
+/// colours on the coarse ones).
+fn hierarchy_of_an_anisotropic_laplacian() -> AmgPcg {
+    let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
+    let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
+    amg.refill(&m);
+    amg
+}
+
+/// The matrices of every level, finest first.
+fn level_matrices(amg: &AmgPcg) -> Vec<&Csr> {
+    std::iter::once(&amg.fine)
+        .chain(amg.levels.iter().map(|l| &l.a))
+        .collect()
+}
+
 #[test]
 fn the_last_colour_has_no_residual_after_a_forward_sweep() {
     // What `restrict_residual_after_sweep` relies on, on every level: rows of the last colour
     // are not coupled to each other, so the forward sweep that relaxes them last zeroes their
     // residual.
-    let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
-    let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
-    amg.refill(&m);
-    let mut matrices = vec![&amg.fine];
-    matrices.extend(amg.levels.iter().map(|l| &l.a));
-    for (l, a) in matrices.into_iter().enumerate() {
+    let amg = hierarchy_of_an_anisotropic_laplacian();
+    for (l, a) in level_matrices(&amg).into_iter().enumerate() {
         let n = a.n();
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
         let mut x = vec![0.0; n];
@@ -239,12 +251,8 @@ fn the_sweep_from_zero_is_the_full_forward_sweep_on_every_level() {
     // `forward_sweep_from_zero` skips the first colour's products: those read only zeros, so
     // the result must be the full sweep's to the bit, and the first colour must be a strict
     // part of the rows (else nothing is skipped or nothing is smoothed).
-    let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
-    let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
-    amg.refill(&m);
-    let mut matrices = vec![&amg.fine];
-    matrices.extend(amg.levels.iter().map(|l| &l.a));
-    for (l, a) in matrices.into_iter().enumerate() {
+    let amg = hierarchy_of_an_anisotropic_laplacian();
+    for (l, a) in level_matrices(&amg).into_iter().enumerate() {
         let n = a.n();
         let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).sin() + 0.1).collect();
         let (mut full, mut skipped) = (vec![0.0; n], vec![0.0; n]);
