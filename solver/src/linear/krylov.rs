@@ -80,20 +80,37 @@ impl BiCgStab {
         }
     }
 
-    /// DILU reciprocal diagonal into `r_diag`, and the row sums of `m` into `row_sum` (the same
-    /// face loop), so `A xbar = xbar row_sum` for the residual normalisation costs no product.
-    fn factorise(&mut self, faces: &[[u32; 2]], m: &FvMatrix, row_sum: &mut [f64]) {
-        self.r_diag.copy_from_slice(&m.diag);
-        row_sum.copy_from_slice(&m.diag);
+    /// The set-up of a solve in one cell pass and one face pass: the DILU diagonal into
+    /// `r_diag` (not yet inverted: [`Self::solve`] inverts it in its next pass), the row sums of
+    /// `m` into `row_sum` (so `A xbar = xbar row_sum` for the residual normalisation costs no
+    /// product) and `a_x = A x`; returns `sum_i x_i`. Each array sees the same operations in
+    /// the same order as in separate loops; fused, the face addressing and coefficients are
+    /// read once instead of twice.
+    fn factorise_and_multiply(
+        &mut self,
+        faces: &[[u32; 2]],
+        m: &FvMatrix,
+        x: &[f64],
+        row_sum: &mut [f64],
+        a_x: &mut [f64],
+    ) -> f64 {
+        let d = &mut self.r_diag;
+        let mut sum = 0.0;
+        for i in 0..x.len() {
+            let a = m.diag[i];
+            (d[i], row_sum[i], a_x[i]) = (a, a, a * x[i]);
+            sum += x[i];
+        }
         for (f, &[p, n]) in faces.iter().enumerate() {
             let (p, n) = (p as usize, n as usize);
-            self.r_diag[n] -= m.upper[f] * m.lower[f] / self.r_diag[p];
-            row_sum[p] += m.upper[f];
-            row_sum[n] += m.lower[f];
+            let (upper, lower) = (m.upper[f], m.lower[f]);
+            d[n] -= upper * lower / d[p];
+            row_sum[p] += upper;
+            row_sum[n] += lower;
+            a_x[p] += upper * x[n];
+            a_x[n] += lower * x[p];
         }
-        for d in &mut self.r_diag {
-            *d = 1.0 / *d;
-        }
+        sum
     }
 
     fn precondition(&self, faces: &[[u32; 2]], m: &FvMatrix, r: &[f64], w: &mut [f64]) {
@@ -122,19 +139,21 @@ impl BiCgStab {
         let faces = &mesh.face_cells;
         let mut w = std::mem::take(&mut self.work);
         let [r, r0, p, v, y, s, t] = &mut w;
-        self.factorise(faces, m, t);
         // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|, with
         // `A xbar = xbar row_sum`; the residual r = b - A x (also kept as BiCGStab's shadow
-        // residual r0) and its norm in the same pass.
-        let mean = x.iter().sum::<f64>() / n as f64;
-        Self::multiply(faces, m, x, v);
-        let (mut norm, mut r_l1) = (0.0, 0.0);
+        // residual r0), its norm and the first `r0 . r` in the same pass. The solver's arrays
+        // (about 130 bytes a cell) leave the 2 MiB L2 above about 15k cells, and from there on
+        // every pass saved is a sweep of them from L3 or memory saved.
+        let mean = self.factorise_and_multiply(faces, m, x, t, v) / n as f64;
+        let (mut norm, mut r_l1, mut rr) = (0.0, 0.0, 0.0);
         for i in 0..n {
+            self.r_diag[i] = 1.0 / self.r_diag[i];
             let a_xbar = t[i] * mean;
             norm += (v[i] - a_xbar).abs() + (m.source[i] - a_xbar).abs();
             r[i] = m.source[i] - v[i];
             r0[i] = r[i];
             r_l1 += r[i].abs();
+            rr += r[i] * r[i];
         }
         let norm = norm + 1e-300;
         let initial = r_l1 / norm;
@@ -150,21 +169,30 @@ impl BiCgStab {
         }
         let (mut rho, mut alpha, mut omega) = (1.0f64, 1.0f64, 1.0f64);
         for it in 1..=c.max_iterations {
-            let rho_new = dot(r0, r);
+            let rho_new = if it == 1 { rr } else { dot(r0, r) };
             if rho_new == 0.0 || omega == 0.0 {
                 break;
             }
             let beta = (rho_new / rho) * (alpha / omega);
             rho = rho_new;
-            if it == 1 {
-                // p = r + beta (p - omega v) with p = v = 0.
-                p.copy_from_slice(r);
-            } else {
-                for i in 0..n {
-                    p[i] = r[i] + beta * (p[i] - omega * v[i]);
+            // p = r + beta (p - omega v). The first direction is r itself (p = v = 0), which r0
+            // still holds at the second iteration: no copy into p until then.
+            let direction: &[f64] = match it {
+                1 => r,
+                2 => {
+                    for i in 0..n {
+                        p[i] = r[i] + beta * (r0[i] - omega * v[i]);
+                    }
+                    p
                 }
-            }
-            self.precondition(faces, m, p, y);
+                _ => {
+                    for i in 0..n {
+                        p[i] = r[i] + beta * (p[i] - omega * v[i]);
+                    }
+                    p
+                }
+            };
+            self.precondition(faces, m, direction, y);
             Self::multiply(faces, m, y, v);
             let r0v = dot(r0, v);
             if r0v == 0.0 {
