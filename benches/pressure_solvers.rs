@@ -3,7 +3,7 @@
 //! four meshes of `solver_scaling`. Prints, per mesh and solver, the best of repeated solves (5
 //! Cholesky, 15 multigrid) of the same matrix (the shared machine's bursts only ever add time), CG
 //! iterations and the final relative residual. Run: `cargo bench --bench pressure_solvers` (`--
-//! --radial 28 56` for some sizes).
+//! --radial 28 56` for some sizes, `-- --multigrid-only` without the Cholesky rows).
 
 use portdamp::case::Case;
 use portdamp::pipeline;
@@ -31,6 +31,8 @@ fn main() {
             .collect(),
         None => vec![28, 56, 80, 120],
     };
+    // `--multigrid-only` skips the Cholesky rows (for quick A/B runs of the multigrid).
+    let multigrid_only = args.iter().any(|a| a == "--multigrid-only");
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
     let text = std::fs::read_to_string(path).unwrap();
     println!(
@@ -50,16 +52,18 @@ fn main() {
         let mesh = &s.mesh;
         let n = mesh.n_cells();
         let mut x = vec![0.0; n];
-        let mut direct = DirectSolver::new(mesh, Factorisation::Cholesky);
-        direct.solve(&m, &mut x).unwrap(); // symbolic phase, once per mesh
-        let t = best_of(5, || direct.solve(&m, &mut x).unwrap());
-        println!(
-            "{n:>8} {:>22} {:>10.2} {:>6} {:>10}",
-            "Cholesky",
-            t * 1e3,
-            "-",
-            "-"
-        );
+        if !multigrid_only {
+            let mut direct = DirectSolver::new(mesh, Factorisation::Cholesky);
+            direct.solve(&m, &mut x).unwrap(); // symbolic phase, once per mesh
+            let t = best_of(5, || direct.solve(&m, &mut x).unwrap());
+            println!(
+                "{n:>8} {:>22} {:>10.2} {:>6} {:>10}",
+                "Cholesky",
+                t * 1e3,
+                "-",
+                "-"
+            );
+        }
         let mut y = vec![0.0; n];
         let t = best_of(20, || m.multiply(mesh, &x, &mut y));
         println!("{n:>8} {:>22} {:>10.3}", "A x (face loop)", t * 1e3);
@@ -80,5 +84,6 @@ fn main() {
                 rep.relative_residual
             );
         }
+        println!("{n:>8} multigrid levels (cells): {:?}", amg.level_sizes());
     }
 }
