@@ -8,7 +8,8 @@
 //! process of this binary so its peak resident memory (VmHWM) is its own; each size runs
 //! [`REPEATS`] times and its fastest run is the one printed and fitted (the time per iteration of
 //! identical runs varies by 10-40 % on a shared VM; every run's is printed too).
-//! `cargo bench --bench solver_scaling -- --radial 28` runs one size.
+//! `cargo bench --bench solver_scaling -- --radial 28` runs one size (add `--iterations N` to stop
+//! after N outer iterations).
 
 use portdamp::case::Case;
 use portdamp::pipeline;
@@ -29,13 +30,14 @@ fn peak_rss_bytes() -> u64 {
         .map_or(0, |kb| kb * 1024)
 }
 
-/// Solves one size and prints `cells iterations converged s_per_iteration total_s peak_bytes`.
-fn run_one(radial: usize) {
+/// Solves one size (to convergence, or for `iterations` outer iterations) and prints `cells
+/// iterations converged s_per_iteration total_s peak_bytes`.
+fn run_one(radial: usize, iterations: Option<usize>) {
     solver::linear::use_single_thread();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
     let mut case = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
     case.mesh.radial_cells = radial;
-    case.solver.max_iterations = 6000;
+    case.solver.max_iterations = iterations.unwrap_or(6000);
     let s = pipeline::solve(&case, 0.05, |_| {}).unwrap();
     let samples = &s.solution.samples;
     let loop_s = samples.last().map_or(0.0, |x| x.seconds);
@@ -79,7 +81,13 @@ fn run_child(exe: &std::path::Path, radial: usize) -> (f64, String, String, f64,
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--radial") {
-        run_one(args[i + 1].parse().expect("--radial N"));
+        // `--iterations N` stops after N outer iterations (benches/cache_model.py runs a few
+        // under cachegrind).
+        let iterations = args
+            .iter()
+            .position(|a| a == "--iterations")
+            .map(|j| args[j + 1].parse().expect("--iterations N"));
+        run_one(args[i + 1].parse().expect("--radial N"), iterations);
         return;
     }
     println!(
