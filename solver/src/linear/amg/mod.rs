@@ -25,7 +25,9 @@
 //!   level (Notay & Vassilevski 2008, "Recursive Krylov-based multigrid cycles", NLAA 15), which
 //!   makes plain aggregation converge independently of the mesh size; the coarsest level is
 //!   factorised densely (faer).
-//! - *Outer solver*: flexible CG, FCG(1), because the K-cycle is not a fixed linear operator.
+//! - *Outer solver*: flexible CG, FCG(1), because the K-cycle is not a fixed linear operator. Its
+//!   residual and products read the finest matrix in double precision; the hierarchy keeps its
+//!   off-diagonal coefficients in single precision (`csr.rs`), which the cycle's passes stream.
 //!
 //! No Rust crate offers AMG on finite-volume matrices (sprs and faer have no multigrid), hence this
 //! module. Everything is allocated at set-up; a solve allocates only the small dense coarsest
