@@ -1,20 +1,9 @@
 //! One multigrid level's matrix: compressed rows with the diagonal apart, and its kernels
 //! (products, residuals, multicolour Gauss-Seidel, pairwise aggregation, Galerkin restriction).
-//!
-//! The off-diagonal coefficients are stored in single precision:
-//! the hierarchy is only a preconditioner (CG's own products on the finest level read double
-//! coefficients, see `AmgPcg::solve`), and its sweeps and restrictions stream these arrays once
-//! per pass, from L3 or memory once a level leaves the L2. Sums and products are formed in double.
 
 /// A neighbour is a candidate partner when its coupling is at least this fraction of the cell's
 /// strongest (Notay 2010 uses 0.25).
 const STRONG_COUPLING: f64 = 0.25;
-
-/// A coefficient precision the level kernels read: `f32` for the hierarchy's own values, `f64`
-/// for the finest level's exact coefficients (the outer CG's residual and products).
-pub(crate) trait Coefficient: Copy + Into<f64> {}
-impl Coefficient for f32 {}
-impl Coefficient for f64 {}
 
 /// A level's matrix in compressed rows with the diagonal kept apart, and the multicolour order
 /// its Gauss-Seidel sweeps follow.
@@ -22,11 +11,9 @@ impl Coefficient for f64 {}
 pub(crate) struct Csr {
     pub(crate) row_ptr: Vec<u32>,
     pub(crate) col: Vec<u32>,
-    /// Off-diagonal coefficients, single precision (module docs).
-    pub(crate) val: Vec<f32>,
+    pub(crate) val: Vec<f64>,
     pub(crate) diag: Vec<f64>,
-    /// `1 / diag` (double: a sweep then leaves the rows it relaxed last with no residual, which
-    /// `restrict_residual_after_sweep` relies on), refreshed with the coefficients.
+    /// `1 / diag`, refreshed with the coefficients.
     pub(crate) inv_diag: Vec<f64>,
     /// Rows grouped by colour (no two rows of a colour are coupled); empty until coloured.
     pub(crate) order: Vec<u32>,
@@ -59,46 +46,27 @@ impl Csr {
         self.row_ptr[i] as usize..self.row_ptr[i + 1] as usize
     }
 
-    /// `sum_k a_ik x_k` over the off-diagonal coefficients `val` (this pattern's) of row `i`.
-    #[inline(always)]
-    fn off_diagonal_in<T: Coefficient>(&self, val: &[T], i: usize, x: &[f64]) -> f64 {
-        let r = self.row(i);
-        self.col[r.clone()]
-            .iter()
-            .zip(&val[r])
-            .map(|(&j, &a)| a.into() * x[j as usize])
-            .sum()
-    }
-
     /// `sum_k a_ik x_k` over the off-diagonal coefficients of row `i`.
     #[inline(always)]
     pub(crate) fn off_diagonal_product(&self, i: usize, x: &[f64]) -> f64 {
-        self.off_diagonal_in(&self.val, i, x)
-    }
-
-    /// `(A x)_i` with off-diagonal coefficients `val`.
-    #[inline(always)]
-    fn row_product_in<T: Coefficient>(&self, val: &[T], i: usize, x: &[f64]) -> f64 {
-        self.diag[i] * x[i] + self.off_diagonal_in(val, i, x)
+        let r = self.row(i);
+        self.col[r.clone()]
+            .iter()
+            .zip(&self.val[r])
+            .map(|(&j, &a)| a * x[j as usize])
+            .sum()
     }
 
     /// `(A x)_i`.
     #[inline(always)]
     pub(crate) fn row_product(&self, i: usize, x: &[f64]) -> f64 {
-        self.row_product_in(&self.val, i, x)
+        self.diag[i] * x[i] + self.off_diagonal_product(i, x)
     }
 
-    /// `out = b - A x` with off-diagonal coefficients `val` (this level's own, or the finest
-    /// level's in double).
-    pub(crate) fn residual<T: Coefficient>(
-        &self,
-        val: &[T],
-        b: &[f64],
-        x: &[f64],
-        out: &mut [f64],
-    ) {
+    /// `out = b - A x`.
+    pub(crate) fn residual(&self, b: &[f64], x: &[f64], out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
-            *o = b[i] - self.row_product_in(val, i, x);
+            *o = b[i] - self.row_product(i, x);
         }
     }
 
@@ -119,17 +87,11 @@ impl Csr {
         }
     }
 
-    /// `out = A x` with off-diagonal coefficients `val`, returning `(x.out, x.y)`.
-    pub(crate) fn multiply_dots<T: Coefficient>(
-        &self,
-        val: &[T],
-        x: &[f64],
-        out: &mut [f64],
-        y: &[f64],
-    ) -> (f64, f64) {
+    /// `out = A x`, returning `(x.out, x.y)`.
+    pub(crate) fn multiply_dots(&self, x: &[f64], out: &mut [f64], y: &[f64]) -> (f64, f64) {
         let (mut xo, mut xy) = (0.0, 0.0);
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.row_product_in(val, i, x);
+            *o = self.row_product(i, x);
             xo += x[i] * *o;
             xy += x[i] * y[i];
         }
@@ -211,15 +173,15 @@ impl Csr {
             if agg[i] != FREE {
                 continue;
             }
-            let coupling = |k: usize| -f64::from(self.val[k]);
-            let strongest = self.row(i).map(coupling).fold(0.0, f64::max);
+            let strongest = self.row(i).map(|k| -self.val[k]).fold(0.0, f64::max);
             // The strongly coupled neighbour with the largest -a_ij among those `eligible`.
             let strongest_neighbour = |eligible: &dyn Fn(usize) -> bool| {
                 self.row(i)
                     .filter(|&k| {
-                        coupling(k) >= STRONG_COUPLING * strongest && eligible(self.col[k] as usize)
+                        -self.val[k] >= STRONG_COUPLING * strongest
+                            && eligible(self.col[k] as usize)
                     })
-                    .max_by(|&a, &b| coupling(a).total_cmp(&coupling(b)))
+                    .max_by(|&a, &b| (-self.val[a]).total_cmp(&-self.val[b]))
                     .map(|k| self.col[k] as usize)
             };
             let (partner, joined) = if strongest > 0.0 {
@@ -290,7 +252,7 @@ impl Csr {
             let mut d = self.diag[i];
             for k in self.row(i) {
                 match position[k] {
-                    INSIDE => d += f64::from(self.val[k]),
+                    INSIDE => d += self.val[k],
                     pos => coarse.val[pos as usize] += self.val[k],
                 }
             }

@@ -65,9 +65,7 @@ fn coarse_correction(level: &mut Level, rest: &mut [Level], coarsest: &Llt<f64>)
     }
     // First step: c = B r, v = A c, z = (c.r / c.v) c.
     cycle(level, rest, coarsest, Which::R);
-    let (rho1, alpha1) = level
-        .a
-        .multiply_dots(&level.a.val, &level.c, &mut level.v, &level.r);
+    let (rho1, alpha1) = level.a.multiply_dots(&level.c, &mut level.v, &level.r);
     if rho1.is_nan() || rho1 <= 0.0 {
         level.z.fill(0.0);
         return;

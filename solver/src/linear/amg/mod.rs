@@ -25,9 +25,7 @@
 //!   level (Notay & Vassilevski 2008, "Recursive Krylov-based multigrid cycles", NLAA 15), which
 //!   makes plain aggregation converge independently of the mesh size; the coarsest level is
 //!   factorised densely (faer).
-//! - *Outer solver*: flexible CG, FCG(1), because the K-cycle is not a fixed linear operator. Its
-//!   residual and products read the finest matrix in double precision; the hierarchy keeps its
-//!   off-diagonal coefficients in single precision (`csr.rs`), which the cycle's passes stream.
+//! - *Outer solver*: flexible CG, FCG(1), because the K-cycle is not a fixed linear operator.
 //!
 //! No Rust crate offers AMG on finite-volume matrices (sprs and faer have no multigrid), hence this
 //! module. Everything is allocated at set-up; a solve allocates only the small dense coarsest
@@ -82,10 +80,6 @@ pub struct AmgPcg {
     /// Finest matrix and, per coefficient, the face it comes from: `2 f` upper, `2 f + 1` lower.
     fine: Csr,
     fine_slot: Vec<u32>,
-    /// The finest level's off-diagonal coefficients in double precision: CG's residual and
-    /// products read these, so it solves the matrix it was given to any tolerance; the cycle
-    /// reads `fine.val`, their single-precision copy.
-    fine_val: Vec<f64>,
     /// Coarser levels, finest first (built at the first solve).
     levels: Vec<Level>,
     built: bool,
@@ -119,7 +113,6 @@ impl AmgPcg {
         AmgPcg {
             fine: Csr::new(count, col),
             fine_slot: slot,
-            fine_val: vec![0.0; nnz],
             levels: Vec::new(),
             built: false,
             cg: std::array::from_fn(|_| vec![0.0; n]),
@@ -173,15 +166,9 @@ impl AmgPcg {
     /// Copies `m` into the finest level and refills every coarse level.
     fn refill(&mut self, m: &FvMatrix) {
         self.fine.diag.copy_from_slice(&m.diag);
-        for ((v, single), &s) in self
-            .fine_val
-            .iter_mut()
-            .zip(self.fine.val.iter_mut())
-            .zip(&self.fine_slot)
-        {
+        for (v, &s) in self.fine.val.iter_mut().zip(&self.fine_slot) {
             let f = (s >> 1) as usize;
             *v = if s & 1 == 0 { m.upper[f] } else { m.lower[f] };
-            *single = *v as f32;
         }
         self.fine.invert_diagonal();
         if !self.built {
@@ -209,7 +196,7 @@ impl AmgPcg {
         for i in 0..n {
             dense[(i, i)] = a.diag[i];
             for k in a.row(i) {
-                dense[(i, a.col[k] as usize)] += f64::from(a.val[k]);
+                dense[(i, a.col[k] as usize)] += a.val[k];
             }
         }
         dense.llt(Side::Lower).map_err(|e| {
@@ -236,7 +223,7 @@ impl AmgPcg {
         }
         let coarsest = self.coarsest_factor()?;
         let [r, z, p, q] = &mut self.cg;
-        self.fine.residual(&self.fine_val, &m.source, x, r);
+        self.fine.residual(&m.source, x, r);
         let r0 = norm(r);
         let mut report = AmgReport {
             iterations: 0,
@@ -263,7 +250,7 @@ impl AmgPcg {
             for (pi, zi) in p.iter_mut().zip(z.iter()) {
                 *pi = zi + beta * *pi;
             }
-            let (pq, pr) = self.fine.multiply_dots(&self.fine_val, p, q, r);
+            let (pq, pr) = self.fine.multiply_dots(p, q, r);
             if pq.is_nan() || pq <= 0.0 {
                 return Err(AmgError::Breakdown(format!("CG broke down (p.Ap = {pq})")));
             }

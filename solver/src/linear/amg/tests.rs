@@ -106,7 +106,7 @@ fn coarse_matrices_are_the_galerkin_product() {
     for i in 0..nc {
         coarse[(i, i)] = level.a.diag[i];
         for k in level.a.row(i) {
-            coarse[(i, level.a.col[k] as usize)] += f64::from(level.a.val[k]);
+            coarse[(i, level.a.col[k] as usize)] += level.a.val[k];
         }
     }
     for i in 0..nc {
@@ -191,7 +191,7 @@ fn the_fused_restriction_equals_residual_then_restriction() {
     let mut fused = vec![0.0; level.a.n()];
     fine.restrict_residual_after_sweep(&m.source, &x, &level.agg, &mut fused);
     let mut r = vec![0.0; n];
-    fine.residual(&fine.val, &m.source, &x, &mut r);
+    fine.residual(&m.source, &x, &mut r);
     let mut plain = vec![0.0; level.a.n()];
     for (i, &g) in level.agg.iter().enumerate() {
         plain[g as usize] += r[i];
@@ -230,7 +230,7 @@ fn the_last_colour_has_no_residual_after_a_forward_sweep() {
         let mut x = vec![0.0; n];
         a.gauss_seidel(&b, &mut x, true);
         let mut r = vec![0.0; n];
-        a.residual(&a.val, &b, &x, &mut r);
+        a.residual(&b, &x, &mut r);
         let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let (before, last) = a.order.split_at(a.last_colour_start);
         assert!(!last.is_empty(), "level {l}");
