@@ -62,13 +62,14 @@ def run(exe, radial, iterations, workdir):
 def per_function(diff_path):
     """{function: [Ir, D1 misses, LL misses]} over the differenced run, and the totals."""
     out = subprocess.run(
-        ["cg_annotate", "--auto=no", "--threshold=0", "--show=Ir,D1mr,D1mw,DLmr,DLmw",
-         diff_path], capture_output=True, text=True, check=True).stdout
+        ["cg_annotate", "--auto=no", "--threshold=0", "--show-percs=no",
+         "--show=Ir,D1mr,D1mw,DLmr,DLmw", diff_path],
+        capture_output=True, text=True, check=True).stdout
     funcs = collections.defaultdict(lambda: [0, 0, 0])
     totals = None
     for line in out.splitlines():
-        clean = re.sub(r"\(\s*[0-9.]+%\)", "", line)
-        m = re.match(r"\s*((?:[0-9,]+\s+){5})(.+)$", clean)
+        # Counts of a differenced run can be negative (a function that ran less).
+        m = re.match(r"\s*((?:-?[0-9,]+\s+){5})(.+)$", line)
         if not m:
             continue
         ir, d1r, d1w, llr, llw = (int(x.replace(",", "")) for x in m.group(1).split())
@@ -95,7 +96,9 @@ def main():
             done = dict(zip(jobs, pool.map(lambda j: run(exe, j[0], j[1], work), jobs)))
         sizes = []
         for r in args.radial:
-            (cells, short), (_, long) = done[(r, SHORT)], done[(r, LONG)]
+            (cells, short), (cells_long, long) = done[(r, SHORT)], done[(r, LONG)]
+            if cells != cells_long:
+                raise SystemExit(f"--radial {r}: {cells} and {cells_long} cells")
             diff = os.path.join(work, f"diff-{r}.out")
             with open(diff, "w") as f:
                 subprocess.run(["cg_diff", short, long], stdout=f, check=True)
@@ -103,6 +106,7 @@ def main():
             scale = 1.0 / (cells * (LONG - SHORT))
             sizes.append((r, cells, {k: [x * scale for x in v] for k, v in funcs.items()},
                           [x * scale for x in totals]))
+    sizes.sort(key=lambda s: s[1])
     print("Per cell and outer iteration (cachegrind, the difference of 15 and 5 iterations):")
     print(f"{'radial':>6} {'cells':>8} {'instructions':>13} {'L1d-miss lines':>15} "
           f"{'beyond-L2 lines':>16} {'beyond-L2 kB':>13}")

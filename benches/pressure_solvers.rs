@@ -64,6 +64,9 @@ fn main() {
                 "-"
             );
         }
+        if multigrid_only {
+            x.fill(1.0); // `A x` below multiplies the Cholesky solution otherwise
+        }
         let mut y = vec![0.0; n];
         let t = best_of(20, || m.multiply(mesh, &x, &mut y));
         println!("{n:>8} {:>22} {:>10.3}", "A x (face loop)", t * 1e3);
@@ -84,6 +87,7 @@ fn main() {
                 rep.relative_residual
             );
         }
+        // Built from this matrix (the solver builds its hierarchy from the potential-flow start's).
         println!("{n:>8} multigrid levels (cells): {:?}", amg.level_sizes());
     }
 }
