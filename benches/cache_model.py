@@ -81,6 +81,8 @@ def per_function(diff_path):
         func = name.split(":", 1)[1] if ":" in name else name
         for k, v in enumerate([ir, d1r + d1w, llr + llw]):
             funcs[func][k] += v
+    if totals is None:
+        raise SystemExit(f"cg_annotate printed no PROGRAM TOTALS for {diff_path}")
     return funcs, totals
 
 

@@ -63,8 +63,7 @@ fn main() {
                 "-",
                 "-"
             );
-        }
-        if multigrid_only {
+        } else {
             x.fill(1.0); // `A x` below multiplies the Cholesky solution otherwise
         }
         let mut y = vec![0.0; n];
