@@ -5,12 +5,11 @@
 //! `cargo bench --bench kernels`; criterion reports a regression against the previous run.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use geometry::Z;
 use portdamp::case::Case;
 use portdamp::pipeline;
 use solver::gradient::green_gauss;
 use solver::linear::{AmgPcg, DirectSolver, Factorisation};
-use solver::matrix::FvMatrix;
+use solver::matrix::FvVectorMatrix;
 use solver::momentum::{self, MomentumInputs};
 use solver::{Flow, SimpleSolver};
 
@@ -31,8 +30,8 @@ fn kernels(c: &mut Criterion) {
     let mesh = &solver.mesh;
     let grad_u = [green_gauss(mesh, &flow.u[0]), green_gauss(mesh, &flow.u[1])];
     let grad_p = green_gauss(mesh, &flow.p);
-    let mut m = FvMatrix::zeros(mesh);
-    c.bench_function("momentum assembly U_z (3.8k cells)", |b| {
+    let mut m = FvVectorMatrix::zeros(mesh);
+    c.bench_function("momentum assembly, both components (3.8k cells)", |b| {
         b.iter(|| {
             let inputs = MomentumInputs {
                 phi: &flow.phi,
@@ -43,7 +42,7 @@ fn kernels(c: &mut Criterion) {
                 mu_cell: solver.mu_cell(),
                 scheme: solver.settings.convection,
             };
-            momentum::assemble(mesh, &inputs, Z, &mut m);
+            momentum::assemble(mesh, &inputs, &mut m);
         })
     });
     let p_matrix = solver.correction_matrix().clone();

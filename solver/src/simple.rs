@@ -11,7 +11,7 @@ use crate::field::Field;
 use crate::fvmesh::FvMesh;
 use crate::gradient::green_gauss;
 use crate::linear::{BiCgStab, CorrectionSolver, KrylovControls};
-use crate::matrix::FvMatrix;
+use crate::matrix::{FvMatrix, FvVectorMatrix};
 use crate::momentum::{self, MomentumInputs};
 use crate::monitor::{Convergence, IntegralMonitor, Sample};
 use crate::pressure::{self, RhieChowInputs};
@@ -124,7 +124,7 @@ pub struct SimpleSolver {
     mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
     pub(crate) pressure_solver: CorrectionSolver,
-    matrices: [FvMatrix; 2],
+    momentum_matrix: FvVectorMatrix,
     pub(crate) correction_matrix: FvMatrix,
     inlet_flux: f64,
     pub(crate) previous: Option<(Vec<f64>, Vec<f64>)>,
@@ -164,7 +164,7 @@ impl SimpleSolver {
         let n_cells = mesh.n_cells();
         let momentum_solver = BiCgStab::new(&mesh);
         let pressure_solver = CorrectionSolver::new(&mesh, &settings);
-        let matrices = [FvMatrix::zeros(&mesh), FvMatrix::zeros(&mesh)];
+        let momentum_matrix = FvVectorMatrix::zeros(&mesh);
         let correction_matrix = FvMatrix::zeros(&mesh);
         let mut solver = SimpleSolver {
             fluid,
@@ -176,7 +176,7 @@ impl SimpleSolver {
             mu_cell: vec![mu; n_cells],
             momentum_solver,
             pressure_solver,
-            matrices,
+            momentum_matrix,
             correction_matrix,
             inlet_flux: 0.0,
             previous: None,
@@ -320,26 +320,26 @@ impl SimpleSolver {
         };
         let mut res = [0.0; 2];
         let names = ["U_z", "U_r"];
+        let inputs = MomentumInputs {
+            phi: &flow.phi,
+            u: &flow.u,
+            grad_u: [&grad_u[Z], &grad_u[R]],
+            grad_p: &grad_p,
+            mu_face: &self.mu_face,
+            mu_cell: &self.mu_cell,
+            scheme: s.convection,
+        };
+        let m = &mut self.momentum_matrix;
+        momentum::assemble(mesh, &inputs, m);
+        m.relax(s.relax_u, [&flow.u[Z].internal, &flow.u[R].internal]);
         for c in [Z, R] {
-            let inputs = MomentumInputs {
-                phi: &flow.phi,
-                u: &flow.u,
-                grad_u: [&grad_u[Z], &grad_u[R]],
-                grad_p: &grad_p,
-                mu_face: &self.mu_face,
-                mu_cell: &self.mu_cell,
-                scheme: s.convection,
-            };
-            let m = &mut self.matrices[c];
-            momentum::assemble(mesh, &inputs, c, m);
-            m.relax(s.relax_u, &flow.u[c].internal);
-        }
-        for c in [Z, R] {
-            let m = &self.matrices[c];
             let controls = KrylovControls::default();
-            let rep = self
-                .momentum_solver
-                .solve(&self.mesh, m, &mut flow.u[c].internal, &controls);
+            let rep = self.momentum_solver.solve(
+                &self.mesh,
+                self.momentum_matrix.component(c),
+                &mut flow.u[c].internal,
+                &controls,
+            );
             // The solver's initial residual is the equation's normalised residual (OpenFOAM's).
             res[c] = rep.initial_residual;
             if !rep.final_residual.is_finite() {
@@ -354,14 +354,14 @@ impl SimpleSolver {
         }
         // Rhie-Chow fluxes from the predicted velocity.
         let g = &mesh.mesh;
-        let a_p = &self.matrices[Z].diag;
+        let a_p = &self.momentum_matrix.diag[Z];
         let rau: Vec<f64> = (0..g.n_cells())
             .map(|i| g.cell_volume[i] / a_p[i])
             .collect();
         let rau_c: Vec<f64> = match s.coupling {
             PressureCoupling::Simple => rau.clone(),
             PressureCoupling::Simplec => {
-                let off = self.matrices[Z].sum_abs_off_diagonal(mesh);
+                let off = self.momentum_matrix.sum_abs_off_diagonal(mesh);
                 (0..g.n_cells())
                     .map(|i| g.cell_volume[i] / (a_p[i] - off[i]).max(1e-3 * a_p[i]))
                     .collect()

@@ -19,7 +19,7 @@
 //! is the double-precision solution.
 
 use crate::fvmesh::FvMesh;
-use crate::matrix::FvMatrix;
+use crate::matrix::Ldu;
 
 /// Stopping rules of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,7 +127,7 @@ impl BiCgStab {
     /// in its next pass), the double-precision row sums of `m` (so `A xbar = xbar row_sum` for
     /// the residual normalisation costs no product) and `A x`; returns `sum_i x_i`. Fused, the
     /// face addressing and coefficients are read once.
-    fn factorise_and_multiply(&mut self, faces: &[[u32; 2]], m: &FvMatrix, x: &[f64]) -> f64 {
+    fn factorise_and_multiply(&mut self, faces: &[[u32; 2]], m: Ldu<'_>, x: &[f64]) -> f64 {
         let (d, row_sum, a_x) = (&mut self.r_diag, &mut self.row_sum, &mut self.a_x);
         let mut sum = 0.0;
         for i in 0..x.len() {
@@ -179,11 +179,11 @@ impl BiCgStab {
         (r_l1, rr)
     }
 
-    /// Solves `m x = m.source` (a matrix on `mesh`) from the initial guess in `x`.
+    /// Solves `m x = m.source` (an equation on `mesh`) from the initial guess in `x`.
     pub fn solve(
         &mut self,
         mesh: &FvMesh,
-        m: &FvMatrix,
+        m: Ldu<'_>,
         x: &mut [f64],
         c: &KrylovControls,
     ) -> KrylovReport {
@@ -201,7 +201,7 @@ impl BiCgStab {
             norm += (self.a_x[i] - a_xbar).abs() + (m.source[i] - a_xbar).abs();
         }
         let norm = norm + 1e-300;
-        let (r_l1, mut rr) = self.residual_from_product(&m.source);
+        let (r_l1, mut rr) = self.residual_from_product(m.source);
         let initial = r_l1 / norm;
         let mut report = KrylovReport {
             iterations: 0,
@@ -221,7 +221,7 @@ impl BiCgStab {
             }
             // Refinement: restart from the double-precision residual of the corrected x.
             m.multiply(mesh, x, &mut self.a_x);
-            let (r_l1, r_r) = self.residual_from_product(&m.source);
+            let (r_l1, r_r) = self.residual_from_product(m.source);
             (report.final_residual, rr) = (r_l1 / norm, r_r);
         }
         report
@@ -328,6 +328,7 @@ impl BiCgStab {
 mod tests {
     use super::*;
     use crate::linear::{DirectSolver, Factorisation};
+    use crate::matrix::FvMatrix;
     use geometry::{Mesh, MeshControls, Outline, PortEnd};
 
     fn port_mesh() -> FvMesh {
@@ -389,7 +390,7 @@ mod tests {
             relative_tolerance: 0.0,
             max_iterations: 2000,
         };
-        let rep = BiCgStab::new(&mesh).solve(&mesh, &m, &mut x, &controls);
+        let rep = BiCgStab::new(&mesh).solve(&mesh, m.ldu(), &mut x, &controls);
         let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let err = x
             .iter()
@@ -414,7 +415,7 @@ mod tests {
                 relative_tolerance,
                 max_iterations: 500,
             };
-            let rep = solver.solve(&mesh, &m, &mut x, &controls);
+            let rep = solver.solve(&mesh, m.ldu(), &mut x, &controls);
             let initial = m.normalised_residual(&mesh, &guess);
             assert!(
                 (rep.initial_residual - initial).abs() <= 1e-12 * initial,

@@ -6,7 +6,7 @@
 
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::matrix::FvMatrix;
+use crate::matrix::{Coefficients, FvMatrix, FvVectorMatrix};
 use crate::settings::ConvectionScheme;
 use geometry::{R, Z};
 
@@ -19,57 +19,125 @@ pub fn convection(
     scheme: ConvectionScheme,
     m: &mut FvMatrix,
 ) {
-    let g = &mesh.mesh;
+    convection_into(mesh, phi, [psi], [grad], scheme, m.coefficients());
+}
+
+/// Adds `div(phi, u)` of the vector `u = (u_z, u_r)` to `m`: the upwind coefficients once, the
+/// deferred correction and the boundary terms per component, in one pass over the faces.
+pub fn vector_convection(
+    mesh: &FvMesh,
+    phi: &[f64],
+    u: &[Field; 2],
+    grad: [&[[f64; 2]]; 2],
+    scheme: ConvectionScheme,
+    m: &mut FvVectorMatrix,
+) {
+    convection_into(mesh, phi, [&u[Z], &u[R]], grad, scheme, m.coefficients());
+}
+
+/// `div(phi, psi_c)` for the `K` components that share the coefficients of `m`.
+fn convection_into<const K: usize>(
+    mesh: &FvMesh,
+    phi: &[f64],
+    psi: [&Field; K],
+    grad: [&[[f64; 2]]; K],
+    scheme: ConvectionScheme,
+    m: Coefficients<'_, K>,
+) {
     let ni = mesh.n_internal();
-    let limiter = match scheme {
-        ConvectionScheme::LimitedLinearUpwind => barth_jespersen(mesh, psi, grad),
+    let limiter: [Vec<f64>; K] = std::array::from_fn(|c| match scheme {
+        ConvectionScheme::LimitedLinearUpwind => barth_jespersen(mesh, psi[c], grad[c]),
         _ => Vec::new(),
-    };
+    });
+    let Coefficients {
+        diag,
+        upper,
+        lower,
+        source,
+    } = m;
     for (f, p, n) in mesh.internal_faces() {
         let flux = phi[f];
-        m.diag[p] += flux.max(0.0);
-        m.upper[f] += flux.min(0.0);
-        m.diag[n] += (-flux).max(0.0);
-        m.lower[f] -= flux.max(0.0);
-        let upwind = if flux >= 0.0 { p } else { n };
-        let psi_ud = psi.internal[upwind];
-        let psi_ho = match scheme {
-            ConvectionScheme::Upwind => psi_ud,
-            ConvectionScheme::LinearUpwind => {
-                let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
-                psi_ud + grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R])
-            }
-            ConvectionScheme::LimitedLinearUpwind => {
-                let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
-                let delta = grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R]);
-                psi_ud + limiter[upwind] * delta
-            }
-            ConvectionScheme::VanLeer => {
-                let downwind = if flux >= 0.0 { n } else { p };
-                let jump = psi.internal[downwind] - psi_ud;
-                if jump.abs() <= 1e-300 {
-                    psi_ud
-                } else {
-                    let (xd, xu) = (g.cell_centre[downwind], g.cell_centre[upwind]);
-                    let slope =
-                        grad[upwind][Z] * (xd[Z] - xu[Z]) + grad[upwind][R] * (xd[R] - xu[R]);
-                    let r = 2.0 * slope / jump - 1.0;
-                    psi_ud + 0.5 * (r + r.abs()) / (1.0 + r.abs()) * jump
-                }
-            }
-            ConvectionScheme::Central => mesh.interpolate(f, psi.internal[p], psi.internal[n]),
-        };
-        let correction = flux * (psi_ho - psi_ud);
-        m.source[p] -= correction;
-        m.source[n] += correction;
+        upper[f] += flux.min(0.0);
+        lower[f] -= flux.max(0.0);
+        let (upwind, downwind) = if flux >= 0.0 { (p, n) } else { (n, p) };
+        for c in 0..K {
+            diag[c][p] += flux.max(0.0);
+            diag[c][n] += (-flux).max(0.0);
+            let face = FaceStencil {
+                f,
+                upwind,
+                downwind,
+            };
+            let (psi_ud, psi_ho) = face_values(mesh, face, psi[c], grad[c], &limiter[c], scheme);
+            let correction = flux * (psi_ho - psi_ud);
+            source[c][p] -= correction;
+            source[c][n] += correction;
+        }
     }
     let phi_b = &phi[ni..];
-    debug_assert_eq!(psi.conditions.len(), mesh.boundary_cells.len());
-    for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
-        let (vic, vbc) = condition.value_coeffs();
-        m.diag[p] += phi_b[b] * vic;
-        m.source[p] -= phi_b[b] * vbc;
+    for c in 0..K {
+        debug_assert_eq!(psi[c].conditions.len(), mesh.boundary_cells.len());
+        for ((b, p), condition) in mesh.boundary_faces().zip(&psi[c].conditions) {
+            let (vic, vbc) = condition.value_coeffs();
+            diag[c][p] += phi_b[b] * vic;
+            source[c][p] -= phi_b[b] * vbc;
+        }
     }
+}
+
+/// An internal face with its upwind and downwind cells.
+#[derive(Clone, Copy)]
+struct FaceStencil {
+    f: usize,
+    upwind: usize,
+    downwind: usize,
+}
+
+/// The upwind and the high-order face value of `psi` on `face`.
+#[inline(always)]
+fn face_values(
+    mesh: &FvMesh,
+    face: FaceStencil,
+    psi: &Field,
+    grad: &[[f64; 2]],
+    limiter: &[f64],
+    scheme: ConvectionScheme,
+) -> (f64, f64) {
+    let g = &mesh.mesh;
+    let FaceStencil {
+        f,
+        upwind,
+        downwind,
+    } = face;
+    let psi_ud = psi.internal[upwind];
+    let psi_ho = match scheme {
+        ConvectionScheme::Upwind => psi_ud,
+        ConvectionScheme::LinearUpwind => {
+            let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
+            psi_ud + grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R])
+        }
+        ConvectionScheme::LimitedLinearUpwind => {
+            let (xf, xu) = (g.face_centre[f], g.cell_centre[upwind]);
+            let delta = grad[upwind][Z] * (xf[Z] - xu[Z]) + grad[upwind][R] * (xf[R] - xu[R]);
+            psi_ud + limiter[upwind] * delta
+        }
+        ConvectionScheme::VanLeer => {
+            let jump = psi.internal[downwind] - psi_ud;
+            if jump.abs() <= 1e-300 {
+                psi_ud
+            } else {
+                let (xd, xu) = (g.cell_centre[downwind], g.cell_centre[upwind]);
+                let slope = grad[upwind][Z] * (xd[Z] - xu[Z]) + grad[upwind][R] * (xd[R] - xu[R]);
+                let r = 2.0 * slope / jump - 1.0;
+                psi_ud + 0.5 * (r + r.abs()) / (1.0 + r.abs()) * jump
+            }
+        }
+        ConvectionScheme::Central => {
+            let (p, n) = mesh.cells_of(f);
+            mesh.interpolate(f, psi.internal[p], psi.internal[n])
+        }
+    };
+    (psi_ud, psi_ho)
 }
 
 /// Barth-Jespersen limiter per cell: the largest factor in [0, 1] for which the linear

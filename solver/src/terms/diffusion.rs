@@ -6,58 +6,83 @@
 
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::matrix::FvMatrix;
+use crate::matrix::{Coefficients, FvMatrix, FvVectorMatrix};
 use geometry::{R, Z};
 
 /// Adds `-laplacian(gamma, psi)` to `m`; `grad` is the cell gradient of `psi`, read only on
 /// non-orthogonal faces (it may be empty on an orthogonal mesh).
 pub fn diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, grad: &[[f64; 2]], m: &mut FvMatrix) {
-    orthogonal_part(mesh, gamma, m);
-    non_orthogonal_correction(mesh, gamma, grad, m);
-    boundary_part(mesh, gamma, psi, m);
+    diffusion_into(mesh, gamma, [psi], Some([grad]), m.coefficients());
+}
+
+/// Adds `-laplacian(gamma, u)` of the vector `u = (u_z, u_r)` to `m`: the orthogonal
+/// coefficients once, the non-orthogonal correction and the boundary terms per component.
+pub fn vector_diffusion(
+    mesh: &FvMesh,
+    gamma: &[f64],
+    u: &[Field; 2],
+    grad: [&[[f64; 2]]; 2],
+    m: &mut FvVectorMatrix,
+) {
+    diffusion_into(mesh, gamma, [&u[Z], &u[R]], Some(grad), m.coefficients());
 }
 
 /// Adds `-laplacian(gamma, psi)` without the non-orthogonal correction (the pressure
 /// correction's operator, whose correction is dropped as in SIMPLE without non-orthogonal
 /// correctors).
 pub fn orthogonal_diffusion(mesh: &FvMesh, gamma: &[f64], psi: &Field, m: &mut FvMatrix) {
-    orthogonal_part(mesh, gamma, m);
-    boundary_part(mesh, gamma, psi, m);
+    diffusion_into(mesh, gamma, [psi], None, m.coefficients());
 }
 
-/// The implicit `gamma_f (S.S / S.d) (psi_N - psi_P)` on internal faces.
-fn orthogonal_part(mesh: &FvMesh, gamma: &[f64], m: &mut FvMatrix) {
+/// `-laplacian(gamma, psi_c)` for the `K` components that share the coefficients of `m`, with
+/// the non-orthogonal correction when `grad` is given.
+fn diffusion_into<const K: usize>(
+    mesh: &FvMesh,
+    gamma: &[f64],
+    psi: [&Field; K],
+    grad: Option<[&[[f64; 2]]; K]>,
+    m: Coefficients<'_, K>,
+) {
+    let Coefficients {
+        mut diag,
+        upper,
+        lower,
+        source,
+    } = m;
+    // The implicit `gamma_f (S.S / S.d) (psi_N - psi_P)` on internal faces.
     for (f, p, n) in mesh.internal_faces() {
         let a = gamma[f] * mesh.diffusion_factor[f];
-        m.diag[p] += a;
-        m.diag[n] += a;
-        m.upper[f] -= a;
-        m.lower[f] -= a;
+        upper[f] -= a;
+        lower[f] -= a;
+        for d in diag.iter_mut() {
+            d[p] += a;
+            d[n] += a;
+        }
     }
-}
-
-/// The explicit `gamma_f grad(psi)_f . T_f` on the non-orthogonal faces.
-fn non_orthogonal_correction(mesh: &FvMesh, gamma: &[f64], grad: &[[f64; 2]], m: &mut FvMatrix) {
-    for &f in &mesh.non_orthogonal_faces {
-        let (p, n) = mesh.cells_of(f);
-        let t = mesh.non_orthogonal[f];
-        let gz = mesh.interpolate(f, grad[p][Z], grad[n][Z]);
-        let gr = mesh.interpolate(f, grad[p][R], grad[n][R]);
-        let correction = gamma[f] * (gz * t[Z] + gr * t[R]);
-        m.source[p] += correction;
-        m.source[n] -= correction;
+    // The explicit `gamma_f grad(psi)_f . T_f` on the non-orthogonal faces.
+    if let Some(grad) = grad {
+        for c in 0..K {
+            for &f in &mesh.non_orthogonal_faces {
+                let (p, n) = mesh.cells_of(f);
+                let t = mesh.non_orthogonal[f];
+                let gz = mesh.interpolate(f, grad[c][p][Z], grad[c][n][Z]);
+                let gr = mesh.interpolate(f, grad[c][p][R], grad[c][n][R]);
+                let correction = gamma[f] * (gz * t[Z] + gr * t[R]);
+                source[c][p] += correction;
+                source[c][n] -= correction;
+            }
+        }
     }
-}
-
-/// Boundary faces through each condition's gradient coefficients.
-fn boundary_part(mesh: &FvMesh, gamma: &[f64], psi: &Field, m: &mut FvMatrix) {
+    // Boundary faces through each condition's gradient coefficients.
     let ni = mesh.n_internal();
-    debug_assert_eq!(psi.conditions.len(), mesh.boundary_cells.len());
     let (gamma_b, factor_b) = (&gamma[ni..], &mesh.diffusion_factor[ni..]);
-    for ((b, p), condition) in mesh.boundary_faces().zip(&psi.conditions) {
-        let (gic, gbc) = condition.gradient_coeffs();
-        let a = gamma_b[b] * factor_b[b];
-        m.diag[p] -= a * gic;
-        m.source[p] += a * gbc;
+    for c in 0..K {
+        debug_assert_eq!(psi[c].conditions.len(), mesh.boundary_cells.len());
+        for ((b, p), condition) in mesh.boundary_faces().zip(&psi[c].conditions) {
+            let (gic, gbc) = condition.gradient_coeffs();
+            let a = gamma_b[b] * factor_b[b];
+            diag[c][p] -= a * gic;
+            source[c][p] += a * gbc;
+        }
     }
 }

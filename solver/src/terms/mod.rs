@@ -7,6 +7,6 @@ pub mod convection;
 pub mod diffusion;
 pub mod source;
 
-pub use convection::convection;
-pub use diffusion::{diffusion, orthogonal_diffusion};
+pub use convection::{convection, vector_convection};
+pub use diffusion::{diffusion, orthogonal_diffusion, vector_diffusion};
 pub use source::{explicit_source, implicit_source};

@@ -267,11 +267,11 @@ impl KEpsilon {
         transport(mesh, phi, &self.epsilon, &face_visc(c.sigma_eps), scheme, m);
         let (k, e) = (&self.k.internal, &self.epsilon.internal);
         explicit_source(
-            m,
+            &mut m.source,
             (0..n).map(|i| c.c1 * production[i] * e[i] / k[i] * g.cell_volume[i]),
         );
         implicit_source(
-            m,
+            &mut m.diag,
             (0..n).map(|i| c.c2 * rho * e[i] / k[i] * g.cell_volume[i]),
         );
         m.relax(relax, e);
@@ -285,8 +285,14 @@ impl KEpsilon {
         let m = &mut self.matrix;
         transport(mesh, phi, &self.k, &face_visc(c.sigma_k), scheme, m);
         let (k, e) = (&self.k.internal, &self.epsilon.internal);
-        explicit_source(m, (0..n).map(|i| production[i] * g.cell_volume[i]));
-        implicit_source(m, (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]));
+        explicit_source(
+            &mut m.source,
+            (0..n).map(|i| production[i] * g.cell_volume[i]),
+        );
+        implicit_source(
+            &mut m.diag,
+            (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]),
+        );
         m.relax(relax, k);
         let res_k = solve_bounded(mesh, &mut self.solver, m, &mut self.k, self.floors[0]);
         for (name, r, f) in [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)] {
@@ -348,7 +354,7 @@ fn solve_bounded(
     floor: f64,
 ) -> f64 {
     let residual = solver
-        .solve(mesh, m, &mut psi.internal, &TURBULENCE_SOLVE)
+        .solve(mesh, m.ldu(), &mut psi.internal, &TURBULENCE_SOLVE)
         .initial_residual;
     bound(&mut psi.internal, floor);
     psi.update_boundary(mesh);
