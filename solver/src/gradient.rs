@@ -11,32 +11,48 @@ use geometry::{R, Z};
 
 /// Gradient (d/dz, d/dr) of `field` in every cell.
 pub fn green_gauss(mesh: &FvMesh, field: &Field) -> Vec<[f64; 2]> {
+    let [g] = green_gauss_of(mesh, [field]);
+    g
+}
+
+/// Gradients of both components of a vector field `u = (u_z, u_r)`, in one pass over the faces:
+/// each the same as [`green_gauss`] of that component.
+pub fn green_gauss_vector(mesh: &FvMesh, u: &[Field; 2]) -> [Vec<[f64; 2]>; 2] {
+    green_gauss_of(mesh, [&u[Z], &u[R]])
+}
+
+fn green_gauss_of<const K: usize>(mesh: &FvMesh, fields: [&Field; K]) -> [Vec<[f64; 2]>; K] {
     let m = &mesh.mesh;
     let (s, w) = (&m.face_area_vector, &mesh.weight);
-    let x = &field.internal;
-    let mut g = vec![[0.0; 2]; m.n_cells()];
+    let mut grads: [Vec<[f64; 2]>; K] = std::array::from_fn(|_| vec![[0.0; 2]; m.n_cells()]);
     // Internal faces, linear interpolation; then boundary faces with their boundary values.
     for (f, o, n) in mesh.internal_faces() {
-        let phi_f = w[f] * x[o] + (1.0 - w[f]) * x[n];
-        let (fz, fr) = (phi_f * s[f][Z], phi_f * s[f][R]);
-        g[o][Z] += fz;
-        g[o][R] += fr;
-        g[n][Z] -= fz;
-        g[n][R] -= fr;
+        for (g, field) in grads.iter_mut().zip(fields) {
+            let x = &field.internal;
+            let phi_f = w[f] * x[o] + (1.0 - w[f]) * x[n];
+            let (fz, fr) = (phi_f * s[f][Z], phi_f * s[f][R]);
+            g[o][Z] += fz;
+            g[o][R] += fr;
+            g[n][Z] -= fz;
+            g[n][R] -= fr;
+        }
     }
     let s_boundary = &s[mesh.n_internal()..];
-    debug_assert_eq!(field.boundary.len(), mesh.boundary_cells.len());
-    for ((b, o), &phi_f) in mesh.boundary_faces().zip(&field.boundary) {
-        g[o][Z] += phi_f * s_boundary[b][Z];
-        g[o][R] += phi_f * s_boundary[b][R];
+    for (g, field) in grads.iter_mut().zip(fields) {
+        debug_assert_eq!(field.boundary.len(), mesh.boundary_cells.len());
+        for ((b, o), &phi_f) in mesh.boundary_faces().zip(&field.boundary) {
+            g[o][Z] += phi_f * s_boundary[b][Z];
+            g[o][R] += phi_f * s_boundary[b][R];
+        }
+        let x = &field.internal;
+        for c in 0..m.n_cells() {
+            g[c][R] -= x[c] * m.cell_area[c];
+            let v = m.cell_volume[c];
+            g[c][Z] /= v;
+            g[c][R] /= v;
+        }
     }
-    for c in 0..m.n_cells() {
-        g[c][R] -= x[c] * m.cell_area[c];
-        let v = m.cell_volume[c];
-        g[c][Z] /= v;
-        g[c][R] /= v;
-    }
-    g
+    grads
 }
 
 #[cfg(test)]
@@ -91,5 +107,17 @@ mod tests {
                 "{v:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_vector_gradient_is_the_gradient_of_each_component() {
+        let mesh = port_mesh();
+        let u = [
+            field(&mesh, |x| (30.0 * x[Z]).sin() * x[R]),
+            field(&mesh, |x| x[R] * x[R] - 2.0 * x[Z]),
+        ];
+        let [gz, gr] = green_gauss_vector(&mesh, &u);
+        assert_eq!(gz, green_gauss(&mesh, &u[Z]));
+        assert_eq!(gr, green_gauss(&mesh, &u[R]));
     }
 }

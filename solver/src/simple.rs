@@ -9,7 +9,7 @@ use crate::boundary::{BoundarySet, Condition, PatchCondition};
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::gradient::green_gauss;
+use crate::gradient::{green_gauss, green_gauss_vector};
 use crate::linear::{BiCgStab, CorrectionSolver, KrylovControls};
 use crate::matrix::{FvMatrix, FvVectorMatrix};
 use crate::momentum::{self, MomentumInputs};
@@ -316,7 +316,7 @@ impl SimpleSolver {
         let grad_p = green_gauss(mesh, &flow.p);
         let grad_u = match self.grad_u.take() {
             Some(g) => g,
-            None => [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])],
+            None => green_gauss_vector(mesh, &flow.u),
         };
         let mut res = [0.0; 2];
         let names = ["U_z", "U_r"];
@@ -332,14 +332,14 @@ impl SimpleSolver {
         let m = &mut self.momentum_matrix;
         momentum::assemble(mesh, &inputs, m);
         m.relax(s.relax_u, [&flow.u[Z].internal, &flow.u[R].internal]);
-        for c in [Z, R] {
-            let controls = KrylovControls::default();
-            let rep = self.momentum_solver.solve(
-                &self.mesh,
-                self.momentum_matrix.component(c),
-                &mut flow.u[c].internal,
-                &controls,
-            );
+        let [uz, ur] = &mut flow.u;
+        let reports = self.momentum_solver.solve_vector(
+            &self.mesh,
+            &self.momentum_matrix,
+            [&mut uz.internal, &mut ur.internal],
+            &KrylovControls::default(),
+        );
+        for (c, rep) in [Z, R].into_iter().zip(reports) {
             // The solver's initial residual is the equation's normalised residual (OpenFOAM's).
             res[c] = rep.initial_residual;
             if !rep.final_residual.is_finite() {
@@ -410,7 +410,7 @@ impl SimpleSolver {
         let interp = pressure::interpolated_flux(mesh, rho, &flow.u);
         self.previous = Some((flow.phi.clone(), interp));
         // The corrected velocity's gradients: for k-epsilon now and the next momentum predictor.
-        let grad_u = [green_gauss(mesh, &flow.u[Z]), green_gauss(mesh, &flow.u[R])];
+        let grad_u = green_gauss_vector(mesh, &flow.u);
         let mut turbulence_residuals = [0.0; 2];
         if let Some(ke) = self.turbulence.as_mut() {
             turbulence_residuals = ke.correct(

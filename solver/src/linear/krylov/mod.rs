@@ -1,0 +1,645 @@
+//! BiCGStab (van der Vorst 1992) preconditioned with diagonal-incomplete LU (DILU), both on the
+//! face addressing of [`crate::matrix::FvMatrix`], as OpenFOAM's `PBiCGStab` + `DILU`.
+//!
+//! DILU keeps the off-diagonals of `A` and modifies only the diagonal:
+//! `D_N <- D_N - upper_f lower_f / D_P` over faces in owner order, so `M = (D + L) D^-1 (D + U)`.
+//! Faces are stored sorted by owner with owner < neighbour, which makes the forward and backward
+//! sweeps a single pass over the faces each. Written by hand because no Rust crate offers a
+//! Krylov solver on this (lduMatrix) storage, and converting to CSR every iteration would cost
+//! more than the solve.
+//!
+//! Mixed precision, as OpenFOAM's SPDP build (double-precision fields, single-precision linear
+//! solvers): the residual `r = b - A x`, its normalisation and the solution `x` stay double
+//! precision; the Krylov recurrence (its vectors, the DILU factor and a copy of `A` rounded to
+//! single precision) runs in single precision, which halves the bytes of every pass after the
+//! set-up. The recurrence solves for the correction of `x` and stalls at single-precision
+//! round-off relative to the residual it starts from, far below the reduction of 10-100 an outer
+//! iteration asks for; a tighter target restarts it from the double-precision residual (iterative
+//! refinement, Carson & Higham 2018), so every tolerance stays reachable and a converged solve
+//! is the double-precision solution.
+//!
+//! [`BiCgStab::solve_vector`] solves the two components of an [`FvVectorMatrix`] side by side:
+//! the face loops ([`dilu`]) read the addressing and the shared coefficients once for both,
+//! while each component keeps its own recurrence and stopping test, exactly as if solved alone.
+
+mod dilu;
+
+use crate::fvmesh::FvMesh;
+use crate::matrix::{FvVectorMatrix, Ldu};
+use dilu::{Product, SetUp, Sweep};
+
+/// Stopping rules of an iterative solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KrylovControls {
+    /// Stop when the normalised residual falls below this.
+    pub tolerance: f64,
+    /// ... or when it has fallen by this factor from its initial value.
+    pub relative_tolerance: f64,
+    /// Largest number of iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for KrylovControls {
+    /// Per outer iteration a reduction by 100 is enough: 1e-3 spent a quarter of a k-epsilon run
+    /// in BiCGStab; 0.1 (OpenFOAM's usual U setting) cut the seed port's solve by a third but added
+    /// 10-14 % outer iterations to the laminar benchmark; 0.01 keeps those and most of the gain.
+    fn default() -> Self {
+        KrylovControls {
+            tolerance: 1e-14,
+            relative_tolerance: 0.01,
+            max_iterations: 500,
+        }
+    }
+}
+
+/// Outcome of an iterative solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KrylovReport {
+    /// Iterations used.
+    pub iterations: usize,
+    /// Normalised residual before the solve.
+    pub initial_residual: f64,
+    /// Normalised residual after the solve.
+    pub final_residual: f64,
+}
+
+/// The reduction one run of the single-precision recurrence is asked for at most before the
+/// double-precision residual is recomputed. Its residual estimate drifts from the true one by
+/// about `2^-24` times the condition of the DILU-preconditioned matrix relative to where it
+/// started; 1e-3 leaves that a factor of 1e4 or more on these diagonally dominant matrices.
+const RECURRENCE_REDUCTION: f64 = 1e-3;
+
+/// BiCGStab-DILU workspace sized for a mesh. Its face loops read the mesh's 32-bit addressing
+/// ([`FvMesh::face_cells`]): half the index bytes of the usize addressing made an outer
+/// iteration at 160k cells 4 % faster (no change at 9.8k).
+#[derive(Debug, Clone)]
+pub struct BiCgStab {
+    /// The shared off-diagonal coefficients rounded to single precision.
+    upper: Vec<f32>,
+    lower: Vec<f32>,
+    /// Their double-precision sum per row (`A xbar = xbar (a_P + off_sum)`).
+    off_sum: Vec<f64>,
+    /// One workspace per equation solved side by side (a second one at the first vector solve).
+    equations: Vec<Equation>,
+}
+
+/// The arrays of one equation.
+#[derive(Debug, Clone)]
+struct Equation {
+    /// Reciprocal DILU diagonal.
+    r_diag: Vec<f32>,
+    /// a_P rounded to single precision.
+    diag: Vec<f32>,
+    /// `A x` in double precision (set-up and restarts).
+    a_x: Vec<f64>,
+    v: Vectors,
+}
+
+/// The recurrence's vectors.
+#[derive(Debug, Clone)]
+struct Vectors {
+    r: Vec<f32>,
+    r0: Vec<f32>,
+    p: Vec<f32>,
+    v: Vec<f32>,
+    y: Vec<f32>,
+    s: Vec<f32>,
+    t: Vec<f32>,
+}
+
+impl Equation {
+    fn new(n: usize) -> Equation {
+        let z = || vec![0.0f32; n];
+        Equation {
+            r_diag: z(),
+            diag: z(),
+            a_x: vec![0.0; n],
+            v: Vectors {
+                r: z(),
+                r0: z(),
+                p: z(),
+                v: z(),
+                y: z(),
+                s: z(),
+                t: z(),
+            },
+        }
+    }
+
+    /// The double-precision residual `b - A x` (A x from `a_x`) rounded into `r` and the shadow
+    /// residual `r0`; returns its L1 norm and `r . r`.
+    fn residual_from_product(&mut self, b: &[f64]) -> (f64, f64) {
+        let (mut r_l1, mut rr) = (0.0, 0.0);
+        let v = &mut self.v;
+        for i in 0..b.len() {
+            let ri = b[i] - self.a_x[i];
+            r_l1 += ri.abs();
+            v.r[i] = ri as f32;
+            v.r0[i] = v.r[i];
+            rr += f64::from(v.r[i]) * f64::from(v.r[i]);
+        }
+        (r_l1, rr)
+    }
+}
+
+/// One equation of a solve: its coefficients, solution, workspace and recurrence scalars.
+struct Lane<'a> {
+    diag: &'a [f64],
+    source: &'a [f64],
+    x: &'a mut [f64],
+    eq: &'a mut Equation,
+    /// OpenFOAM's normalisation factor of the residual.
+    norm: f64,
+    target: f64,
+    report: KrylovReport,
+    /// The current run of the recurrence: its target, iteration budget, `r . r` at its start.
+    run_target: f64,
+    budget: usize,
+    rr: f64,
+    rho: f64,
+    alpha: f64,
+    omega: f64,
+    /// Taking part in the current iteration of the run.
+    active: bool,
+    /// The current run stopped at its target.
+    reached: bool,
+    /// The solve of this equation has ended.
+    done: bool,
+}
+
+/// The lanes still iterating, for the face loops.
+fn active<'l, 'a>(lanes: &'l mut [Lane<'a>]) -> Vec<&'l mut Lane<'a>> {
+    lanes.iter_mut().filter(|l| l.active).collect()
+}
+
+fn dot(a: &[f32], b: &[f32]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| f64::from(*x) * f64::from(*y))
+        .sum()
+}
+
+/// Which vector of the recurrence a preconditioned product reads.
+#[derive(Clone, Copy, PartialEq)]
+enum Input {
+    /// The residual (the first direction).
+    R,
+    /// The direction p.
+    P,
+    /// The intermediate residual s.
+    S,
+}
+
+impl BiCgStab {
+    /// A workspace for matrices on `mesh`.
+    pub fn new(mesh: &FvMesh) -> BiCgStab {
+        let (n, ni) = (mesh.n_cells(), mesh.n_internal());
+        BiCgStab {
+            upper: vec![0.0; ni],
+            lower: vec![0.0; ni],
+            off_sum: vec![0.0; n],
+            equations: vec![Equation::new(n)],
+        }
+    }
+
+    /// Solves `m x = m.source` (an equation on `mesh`) from the initial guess in `x`.
+    pub fn solve(
+        &mut self,
+        mesh: &FvMesh,
+        m: Ldu<'_>,
+        x: &mut [f64],
+        c: &KrylovControls,
+    ) -> KrylovReport {
+        let [report] = self.solve_shared(mesh, [m.upper, m.lower], [m.diag], [m.source], [x], c);
+        report
+    }
+
+    /// Solves both components of `m` (`m.component(c) x[c] = m.source[c]`) side by side; each
+    /// report is the one [`BiCgStab::solve`] of that component alone gives, to the last bit.
+    pub fn solve_vector(
+        &mut self,
+        mesh: &FvMesh,
+        m: &FvVectorMatrix,
+        x: [&mut [f64]; 2],
+        c: &KrylovControls,
+    ) -> [KrylovReport; 2] {
+        if self.equations.len() < 2 {
+            self.equations.push(Equation::new(mesh.n_cells()));
+        }
+        let diag = [m.diag[0].as_slice(), m.diag[1].as_slice()];
+        let source = [m.source[0].as_slice(), m.source[1].as_slice()];
+        self.solve_shared(mesh, [&m.upper, &m.lower], diag, source, x, c)
+    }
+
+    fn solve_shared<const K: usize>(
+        &mut self,
+        mesh: &FvMesh,
+        off_diagonal: [&[f64]; 2],
+        diag: [&[f64]; K],
+        source: [&[f64]; K],
+        x: [&mut [f64]; K],
+        c: &KrylovControls,
+    ) -> [KrylovReport; K] {
+        let faces = &mesh.face_cells;
+        let (upper32, lower32, off_sum) = (&mut self.upper, &mut self.lower, &mut self.off_sum);
+        let mut eqs = self.equations.iter_mut();
+        let mut x = x.into_iter();
+        let mut lanes: [Lane; K] = std::array::from_fn(|k| Lane {
+            diag: diag[k],
+            source: source[k],
+            x: x.next().expect("one x per equation"),
+            eq: eqs.next().expect("one workspace per equation"),
+            norm: 0.0,
+            target: 0.0,
+            report: KrylovReport {
+                iterations: 0,
+                initial_residual: 0.0,
+                final_residual: 0.0,
+            },
+            run_target: 0.0,
+            budget: 0,
+            rr: 0.0,
+            rho: 1.0,
+            alpha: 1.0,
+            omega: 1.0,
+            active: false,
+            reached: false,
+            done: false,
+        });
+        // The set-up: DILU factorisation, the single-precision matrix and A x in one pass.
+        let set_up = lanes.each_mut().map(|l| SetUp {
+            diag: l.diag,
+            x: l.x,
+            diag32: &mut l.eq.diag,
+            dilu: &mut l.eq.r_diag,
+            a_x: &mut l.eq.a_x,
+        });
+        let sums = dilu::factorise_and_multiply(
+            faces,
+            off_diagonal,
+            [&mut *upper32, &mut *lower32],
+            off_sum,
+            set_up,
+        );
+        let off32 = [upper32.as_slice(), lower32.as_slice()];
+        for (l, sum) in lanes.iter_mut().zip(sums) {
+            // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|, with
+            // `A xbar = xbar row sum`, in the pass that inverts the DILU diagonal. The solver's
+            // arrays leave the 2 MiB L2 above about 15k cells, and from there on every pass
+            // saved is a sweep of them from L3 or memory saved.
+            let mean = sum / l.x.len() as f64;
+            let mut norm = 0.0;
+            for i in 0..l.x.len() {
+                l.eq.r_diag[i] = 1.0 / l.eq.r_diag[i];
+                let a_xbar = (l.diag[i] + off_sum[i]) * mean;
+                norm += (l.eq.a_x[i] - a_xbar).abs() + (l.source[i] - a_xbar).abs();
+            }
+            l.norm = norm + 1e-300;
+            let (r_l1, rr) = l.eq.residual_from_product(l.source);
+            let initial = r_l1 / l.norm;
+            l.report.initial_residual = initial;
+            l.report.final_residual = initial;
+            l.rr = rr;
+            l.target = c.tolerance.max(c.relative_tolerance * initial);
+        }
+        let needs_run = |l: &Lane| {
+            !l.done && l.report.final_residual > l.target && l.report.iterations < c.max_iterations
+        };
+        loop {
+            let mut any = false;
+            for l in lanes.iter_mut() {
+                l.active = needs_run(l);
+                if l.active {
+                    l.run_target = l.target.max(RECURRENCE_REDUCTION * l.report.final_residual);
+                    l.budget = c.max_iterations - l.report.iterations;
+                    (l.rho, l.alpha, l.omega, l.reached) = (1.0, 1.0, 1.0, false);
+                    any = true;
+                }
+            }
+            if !any {
+                break;
+            }
+            let ran = lanes.each_ref().map(|l| l.active);
+            Self::recurrence(faces, off32, &mut lanes);
+            let mut restart = false;
+            for (l, ran) in lanes.iter_mut().zip(ran) {
+                if !ran {
+                    continue;
+                }
+                if l.run_target <= l.target || !l.reached {
+                    l.done = true;
+                    continue;
+                }
+                // Refinement: restart from the double-precision residual of the corrected x.
+                let m = Ldu {
+                    diag: l.diag,
+                    upper: off_diagonal[0],
+                    lower: off_diagonal[1],
+                    source: l.source,
+                };
+                m.multiply(mesh, l.x, &mut l.eq.a_x);
+                let (r_l1, rr) = l.eq.residual_from_product(l.source);
+                (l.report.final_residual, l.rr) = (r_l1 / l.norm, rr);
+                restart = true;
+            }
+            if !restart {
+                break;
+            }
+        }
+        lanes.map(|l| l.report)
+    }
+
+    /// One run of the single-precision recurrence for every active lane, from the residual in
+    /// its `r` (with `r0 = r` and `rr = r . r`), correcting its `x` in double precision, until its
+    /// normalised residual estimate is at most its `run_target` or its `budget` is spent.
+    fn recurrence(faces: &[[u32; 2]], off: [&[f32]; 2], lanes: &mut [Lane]) {
+        for it in 1.. {
+            for l in lanes.iter_mut().filter(|l| l.active) {
+                if it > l.budget {
+                    l.active = false;
+                    continue;
+                }
+                let (n, v) = (l.x.len(), &mut l.eq.v);
+                let rho_new = if it == 1 { l.rr } else { dot(&v.r0, &v.r) };
+                if rho_new == 0.0 || l.omega == 0.0 {
+                    l.active = false;
+                    continue;
+                }
+                let beta = ((rho_new / l.rho) * (l.alpha / l.omega)) as f32;
+                l.rho = rho_new;
+                // p = r + beta (p - omega v). The first direction is r itself (p = v = 0), which
+                // r0 still holds at the second iteration: no copy into p until then.
+                let omega32 = l.omega as f32;
+                if it == 2 {
+                    for i in 0..n {
+                        v.p[i] = v.r[i] + beta * (v.r0[i] - omega32 * v.v[i]);
+                    }
+                } else if it > 2 {
+                    for i in 0..n {
+                        v.p[i] = v.r[i] + beta * (v.p[i] - omega32 * v.v[i]);
+                    }
+                }
+            }
+            if lanes.iter().all(|l| !l.active) {
+                break;
+            }
+            let direction = if it == 1 { Input::R } else { Input::P };
+            Self::preconditioned_product(faces, off, &mut active(lanes), direction);
+            for l in lanes.iter_mut().filter(|l| l.active) {
+                let (n, v) = (l.x.len(), &mut l.eq.v);
+                let r0v = dot(&v.r0, &v.v);
+                if r0v == 0.0 {
+                    l.active = false;
+                    continue;
+                }
+                l.alpha = l.rho / r0v;
+                // Fused loops: each vector is read once per update, norms gathered on the way.
+                let (alpha, alpha32) = (l.alpha, l.alpha as f32);
+                let mut s_l1 = 0.0;
+                for i in 0..n {
+                    v.s[i] = v.r[i] - alpha32 * v.v[i];
+                    l.x[i] += alpha * f64::from(v.y[i]);
+                    s_l1 += f64::from(v.s[i].abs());
+                }
+                l.report.iterations += 1;
+                l.report.final_residual = s_l1 / l.norm;
+                if l.report.final_residual <= l.run_target {
+                    (l.reached, l.active) = (true, false);
+                }
+            }
+            if lanes.iter().all(|l| !l.active) {
+                break;
+            }
+            Self::preconditioned_product(faces, off, &mut active(lanes), Input::S);
+            for l in lanes.iter_mut().filter(|l| l.active) {
+                let (n, v) = (l.x.len(), &mut l.eq.v);
+                let (mut tt, mut ts) = (0.0, 0.0);
+                for i in 0..n {
+                    let (ti, si) = (f64::from(v.t[i]), f64::from(v.s[i]));
+                    tt += ti * ti;
+                    ts += ti * si;
+                }
+                l.omega = if tt > 0.0 { ts / tt } else { 0.0 };
+                let (omega, omega32) = (l.omega, l.omega as f32);
+                let mut r_l1 = 0.0;
+                for i in 0..n {
+                    l.x[i] += omega * f64::from(v.y[i]);
+                    v.r[i] = v.s[i] - omega32 * v.t[i];
+                    r_l1 += f64::from(v.r[i].abs());
+                }
+                l.report.final_residual = r_l1 / l.norm;
+                if !l.report.final_residual.is_finite() {
+                    l.active = false;
+                } else if l.report.final_residual <= l.run_target {
+                    (l.reached, l.active) = (true, false);
+                }
+            }
+            if lanes.iter().all(|l| !l.active) {
+                break;
+            }
+        }
+    }
+
+    /// `y = M^-1 input`, then `v = A y` (for the direction) or `t = A y` (for s), for every
+    /// lane in `lanes`, sharing each face pass.
+    fn preconditioned_product(
+        faces: &[[u32; 2]],
+        off: [&[f32]; 2],
+        lanes: &mut [&mut Lane],
+        input: Input,
+    ) {
+        match lanes {
+            [a] => dilu::precondition(faces, off, [sweep(a, input)]),
+            [a, b] => dilu::precondition(faces, off, [sweep(a, input), sweep(b, input)]),
+            _ => unreachable!("one or two equations side by side"),
+        }
+        match lanes {
+            [a] => dilu::multiply(faces, off, [product(a, input)]),
+            [a, b] => dilu::multiply(faces, off, [product(a, input), product(b, input)]),
+            _ => unreachable!("one or two equations side by side"),
+        }
+    }
+}
+
+/// The arrays of `y = M^-1 input` of one lane.
+fn sweep<'l>(l: &'l mut Lane<'_>, input: Input) -> Sweep<'l> {
+    let v = &mut l.eq.v;
+    let r = match input {
+        Input::R => &v.r,
+        Input::P => &v.p,
+        Input::S => &v.s,
+    };
+    Sweep {
+        r_diag: &l.eq.r_diag,
+        r,
+        w: &mut v.y,
+    }
+}
+
+/// The arrays of `A y` into `v` (direction) or `t` (for s) of one lane.
+fn product<'l>(l: &'l mut Lane<'_>, input: Input) -> Product<'l> {
+    let v = &mut l.eq.v;
+    let out = if input == Input::S {
+        &mut v.t
+    } else {
+        &mut v.v
+    };
+    Product {
+        diag: &l.eq.diag,
+        x: &v.y,
+        out,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::{DirectSolver, Factorisation};
+    use crate::matrix::FvMatrix;
+    use geometry::{Mesh, MeshControls, Outline, PortEnd};
+
+    fn port_mesh() -> FvMesh {
+        let o = Outline::port(
+            0.1,
+            0.02,
+            0.05,
+            0.003,
+            0.003,
+            PortEnd::Sudden,
+            PortEnd::Sudden,
+        )
+        .unwrap();
+        FvMesh::new(Mesh::build(&o, &MeshControls::default()).unwrap())
+    }
+
+    /// A non-symmetric M-matrix: diffusion plus upwind convection with a varying flux, weakly
+    /// diagonally dominant (an added 0.01 per cell), coefficients inexact in single precision.
+    fn convection_diffusion_matrix(mesh: &FvMesh) -> FvMatrix {
+        let mut m = FvMatrix::zeros(mesh);
+        for f in 0..mesh.n_internal() {
+            let (p, q) = (mesh.mesh.owner[f], mesh.mesh.neighbour[f]);
+            let d = 1.0 + (f % 7) as f64 / 3.0;
+            let flux = ((f % 5) as f64 - 2.0) * 0.7;
+            m.diag[p] += d + flux.max(0.0);
+            m.diag[q] += d + (-flux).max(0.0);
+            m.upper[f] = -d + flux.min(0.0);
+            m.lower[f] = -d - flux.max(0.0);
+        }
+        for c in 0..mesh.n_cells() {
+            m.diag[c] += 0.01;
+            m.source[c] = ((c * 37) % 11) as f64 - 5.0;
+        }
+        m
+    }
+
+    fn residual_l1(mesh: &FvMesh, m: &FvMatrix, x: &[f64]) -> f64 {
+        let mut a_x = vec![0.0; x.len()];
+        m.multiply(mesh, x, &mut a_x);
+        m.source
+            .iter()
+            .zip(&a_x)
+            .map(|(b, ax)| (b - ax).abs())
+            .sum()
+    }
+
+    #[test]
+    fn bicgstab_matches_the_direct_solve_of_a_convection_diffusion_matrix() {
+        // Far below single precision: only the double-precision restarts get there.
+        let mesh = port_mesh();
+        let m = convection_diffusion_matrix(&mesh);
+        let mut exact = vec![0.0; mesh.n_cells()];
+        DirectSolver::new(&mesh, Factorisation::Lu)
+            .solve(&m, &mut exact)
+            .unwrap();
+        let mut x = vec![0.0; mesh.n_cells()];
+        let controls = KrylovControls {
+            tolerance: 1e-13,
+            relative_tolerance: 0.0,
+            max_iterations: 2000,
+        };
+        let rep = BiCgStab::new(&mesh).solve(&mesh, m.ldu(), &mut x, &controls);
+        let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = x
+            .iter()
+            .zip(&exact)
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(err < 1e-8 * scale, "error {err} after {rep:?}");
+    }
+
+    #[test]
+    fn the_reported_residuals_are_the_double_precision_residuals() {
+        // What SIMPLE reads: the initial residual is the equation's normalised residual at the
+        // guess, and the final one (a single-precision estimate) is the true residual of the
+        // returned x to a small fraction of the target, at the reductions the outer loop asks for.
+        let mesh = port_mesh();
+        let m = convection_diffusion_matrix(&mesh);
+        let guess: Vec<f64> = (0..mesh.n_cells()).map(|c| (c % 13) as f64 * 0.3).collect();
+        let mut solver = BiCgStab::new(&mesh);
+        for relative_tolerance in [0.1, 0.01, 1e-4] {
+            let mut x = guess.clone();
+            let controls = KrylovControls {
+                tolerance: 1e-14,
+                relative_tolerance,
+                max_iterations: 500,
+            };
+            let rep = solver.solve(&mesh, m.ldu(), &mut x, &controls);
+            let initial = m.normalised_residual(&mesh, &guess);
+            assert!(
+                (rep.initial_residual - initial).abs() <= 1e-12 * initial,
+                "{rep:?}"
+            );
+            let target = relative_tolerance * initial;
+            // The solver keeps the normalisation of the guess: the true final residual is the
+            // L1 norm of b - A x over the guess's, times the initial residual.
+            let true_final = residual_l1(&mesh, &m, &x) / residual_l1(&mesh, &m, &guess) * initial;
+            assert!(rep.final_residual <= target, "{rep:?}");
+            assert!(
+                (true_final - rep.final_residual).abs() <= 1e-3 * target,
+                "true {true_final:e}, reported {:e}",
+                rep.final_residual
+            );
+        }
+    }
+
+    #[test]
+    fn a_vector_solve_is_two_scalar_solves_to_the_last_bit() {
+        // Shared off-diagonals, different diagonals and sources: the second component has a
+        // strong sink (as the hoop term), so the two need different numbers of iterations and,
+        // at the tight tolerance, different numbers of double-precision restarts; sharing the
+        // face passes must not change a bit of either.
+        use crate::matrix::FvVectorMatrix;
+        let mesh = port_mesh();
+        let a = convection_diffusion_matrix(&mesh);
+        let n = mesh.n_cells();
+        let mut m = FvVectorMatrix::zeros(&mesh);
+        m.upper.clone_from(&a.upper);
+        m.lower.clone_from(&a.lower);
+        m.diag[0].clone_from(&a.diag);
+        m.diag[1] = a
+            .diag
+            .iter()
+            .enumerate()
+            .map(|(c, d)| d * (1.0 + (c % 3) as f64))
+            .collect();
+        m.source[0].clone_from(&a.source);
+        m.source[1] = (0..n).map(|c| ((c * 13) % 7) as f64 - 3.0).collect();
+        for (relative_tolerance, tolerance) in [(0.01, 1e-14), (0.0, 1e-12)] {
+            let controls = KrylovControls {
+                tolerance,
+                relative_tolerance,
+                max_iterations: 2000,
+            };
+            let guess: [Vec<f64>; 2] = [vec![0.1; n], (0..n).map(|c| (c % 5) as f64).collect()];
+            let mut alone = guess.clone();
+            let mut solver = BiCgStab::new(&mesh);
+            let reports_alone =
+                [0, 1].map(|c| solver.solve(&mesh, m.component(c), &mut alone[c], &controls));
+            let [mut xz, mut xr] = guess.clone();
+            let reports =
+                BiCgStab::new(&mesh).solve_vector(&mesh, &m, [&mut xz, &mut xr], &controls);
+            assert_eq!(reports, reports_alone);
+            assert_eq!([xz, xr], alone);
+            assert_ne!(reports[0].iterations, reports[1].iterations, "{reports:?}");
+        }
+    }
+}
