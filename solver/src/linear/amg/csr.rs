@@ -1,14 +1,5 @@
 //! One multigrid level's matrix: compressed rows with the diagonal apart, and its kernels
 //! (products, residuals, multicolour Gauss-Seidel, pairwise aggregation, Galerkin restriction).
-//!
-//! The off-diagonal coefficients are stored in single precision (the hierarchy is only a
-//! preconditioner; they are most of the bytes its sweeps stream), the diagonal, the vectors
-//! and all arithmetic in double. Each coefficient is rounded toward minus infinity and its row's
-//! diagonal takes the difference ([`round_into_row`]): every rounding then adds
-//! `-delta (e_i - e_j)(e_i - e_j)^T` with `-delta >= 0` to the matrix, a positive semi-definite
-//! term with zero row sums, so every level keeps the row sums of the double-precision matrix and
-//! stays at least as positive definite (a plain rounding to nearest can subtract up to
-//! `2^-24 a_ii` from an eigenvalue, and a long port's smallest is only a few times that).
 
 /// A neighbour is a candidate partner when its coupling is at least this fraction of the cell's
 /// strongest (Notay 2010 uses 0.25).
@@ -20,9 +11,7 @@ const STRONG_COUPLING: f64 = 0.25;
 pub(crate) struct Csr {
     pub(crate) row_ptr: Vec<u32>,
     pub(crate) col: Vec<u32>,
-    /// Off-diagonal coefficients, rounded toward minus infinity ([`round_into_row`]).
-    pub(crate) val: Vec<f32>,
-    /// Diagonal, with the rounding of its row's coefficients added.
+    pub(crate) val: Vec<f64>,
     pub(crate) diag: Vec<f64>,
     /// `1 / diag`, refreshed with the coefficients.
     pub(crate) inv_diag: Vec<f64>,
@@ -64,7 +53,7 @@ impl Csr {
         self.col[r.clone()]
             .iter()
             .zip(&self.val[r])
-            .map(|(&j, &a)| f64::from(a) * x[j as usize])
+            .map(|(&j, &a)| a * x[j as usize])
             .sum()
     }
 
@@ -75,7 +64,6 @@ impl Csr {
     }
 
     /// `out = b - A x`.
-    #[cfg(test)]
     pub(crate) fn residual(&self, b: &[f64], x: &[f64], out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
             *o = b[i] - self.row_product(i, x);
@@ -185,15 +173,15 @@ impl Csr {
             if agg[i] != FREE {
                 continue;
             }
-            let coupling = |k: usize| -f64::from(self.val[k]);
-            let strongest = self.row(i).map(coupling).fold(0.0, f64::max);
+            let strongest = self.row(i).map(|k| -self.val[k]).fold(0.0, f64::max);
             // The strongly coupled neighbour with the largest -a_ij among those `eligible`.
             let strongest_neighbour = |eligible: &dyn Fn(usize) -> bool| {
                 self.row(i)
                     .filter(|&k| {
-                        coupling(k) >= STRONG_COUPLING * strongest && eligible(self.col[k] as usize)
+                        -self.val[k] >= STRONG_COUPLING * strongest
+                            && eligible(self.col[k] as usize)
                     })
-                    .max_by(|&a, &b| coupling(a).total_cmp(&coupling(b)))
+                    .max_by(|&a, &b| (-self.val[a]).total_cmp(&-self.val[b]))
                     .map(|k| self.col[k] as usize)
             };
             let (partner, joined) = if strongest > 0.0 {
@@ -255,65 +243,21 @@ impl Csr {
         (Csr::new(row_ptr, col), position)
     }
 
-    /// Refills `coarse` (pattern from [`Csr::galerkin_pattern`]) with `P^T A P`: the sums in
-    /// double precision (in `sums`, resized to the coarse coefficients), then each coarse
-    /// coefficient rounded once by [`round_into_row`].
-    pub(crate) fn restrict_into(
-        &self,
-        agg: &[u32],
-        position: &[u32],
-        coarse: &mut Csr,
-        sums: &mut Vec<f64>,
-    ) {
-        sums.clear();
-        sums.resize(coarse.val.len(), 0.0);
+    /// Refills `coarse` (pattern from [`Csr::galerkin_pattern`]) with `P^T A P`.
+    pub(crate) fn restrict_into(&self, agg: &[u32], position: &[u32], coarse: &mut Csr) {
+        coarse.val.fill(0.0);
         coarse.diag.fill(0.0);
         for i in 0..self.n() {
             let ci = agg[i] as usize;
             let mut d = self.diag[i];
             for k in self.row(i) {
-                let a = f64::from(self.val[k]);
                 match position[k] {
-                    INSIDE => d += a,
-                    pos => sums[pos as usize] += a,
+                    INSIDE => d += self.val[k],
+                    pos => coarse.val[pos as usize] += self.val[k],
                 }
             }
             coarse.diag[ci] += d;
         }
-        for i in 0..coarse.n() {
-            let r = coarse.row(i);
-            round_into_row(&sums[r.clone()], &mut coarse.val[r], &mut coarse.diag[i]);
-        }
-    }
-}
-
-/// Rounds the double-precision off-diagonals `exact` of one row into `rounded`, each toward
-/// minus infinity, and adds what the rounding took to the row's diagonal `diag`, so the row sum
-/// is unchanged. For the non-positive couplings of these M-matrices that is a rounding away from
-/// zero: every coupling gets stronger by at most one unit in the last place of single precision
-/// and the matrix changes by a positive semi-definite term (see the module notes).
-pub(crate) fn round_into_row(exact: &[f64], rounded: &mut [f32], diag: &mut f64) {
-    for (r, &a) in rounded.iter_mut().zip(exact) {
-        *r = round_coupling(a, diag);
-    }
-}
-
-/// One coupling `a` of [`round_into_row`]: rounded toward minus infinity, the difference added
-/// to its row's diagonal `diag`.
-#[inline(always)]
-pub(crate) fn round_coupling(a: f64, diag: &mut f64) -> f32 {
-    let v = round_down(a);
-    *diag -= f64::from(v) - a;
-    v
-}
-
-/// The largest single-precision number not above `a` (finite `a` within single-precision range).
-fn round_down(a: f64) -> f32 {
-    let v = a as f32;
-    if f64::from(v) > a {
-        v.next_down()
-    } else {
-        v
     }
 }
 

@@ -77,14 +77,9 @@ pub struct AmgReport {
 /// Flexible CG with an aggregation-AMG K-cycle, for one fixed sparsity pattern.
 #[derive(Debug)]
 pub struct AmgPcg {
-    /// Finest matrix (the preconditioner's copy, single-precision couplings) and, per
-    /// coefficient, the face it comes from: `2 f` upper, `2 f + 1` lower.
+    /// Finest matrix and, per coefficient, the face it comes from: `2 f` upper, `2 f + 1` lower.
     fine: Csr,
     fine_slot: Vec<u32>,
-    /// Owner and neighbour of every face: CG's products read the double-precision matrix itself.
-    faces: Vec<[u32; 2]>,
-    /// Double-precision Galerkin sums of the level being refilled.
-    sums: Vec<f64>,
     /// Coarser levels, finest first (built at the first solve).
     levels: Vec<Level>,
     built: bool,
@@ -115,16 +110,9 @@ impl AmgPcg {
             (col[k], slot[k]) = (o as u32, 2 * f as u32 + 1);
             fill[nb] += 1;
         }
-        let faces = owner
-            .iter()
-            .zip(neighbour)
-            .map(|(&o, &nb)| [o as u32, nb as u32])
-            .collect();
         AmgPcg {
             fine: Csr::new(count, col),
             fine_slot: slot,
-            faces,
-            sums: Vec::new(),
             levels: Vec::new(),
             built: false,
             cg: std::array::from_fn(|_| vec![0.0; n]),
@@ -147,7 +135,7 @@ impl AmgPcg {
             }
             let (pairs, n_pairs) = finer.pairwise_aggregates();
             let (mut paired, position) = finer.galerkin_pattern(&pairs, n_pairs);
-            finer.restrict_into(&pairs, &position, &mut paired, &mut self.sums);
+            finer.restrict_into(&pairs, &position, &mut paired);
             let (quads, n_quads) = paired.pairwise_aggregates();
             let agg: Vec<u32> = pairs.iter().map(|&p| quads[p as usize]).collect();
             if 2 * n_quads > finer.n() {
@@ -158,7 +146,7 @@ impl AmgPcg {
             }
             let (mut a, position) = finer.galerkin_pattern(&agg, n_quads);
             // The next aggregation reads this level's coefficients.
-            finer.restrict_into(&agg, &position, &mut a, &mut self.sums);
+            finer.restrict_into(&agg, &position, &mut a);
             let n = a.n();
             levels.push(Level {
                 a,
@@ -175,18 +163,12 @@ impl AmgPcg {
         self.levels = levels;
     }
 
-    /// Copies `m` into the finest level (rounded as in [`csr::round_into_row`]) and refills
-    /// every coarse level.
+    /// Copies `m` into the finest level and refills every coarse level.
     fn refill(&mut self, m: &FvMatrix) {
-        let fine = &mut self.fine;
-        fine.diag.copy_from_slice(&m.diag);
-        for i in 0..fine.n() {
-            for k in fine.row(i) {
-                let s = self.fine_slot[k];
-                let f = (s >> 1) as usize;
-                let a = if s & 1 == 0 { m.upper[f] } else { m.lower[f] };
-                fine.val[k] = csr::round_coupling(a, &mut fine.diag[i]);
-            }
+        self.fine.diag.copy_from_slice(&m.diag);
+        for (v, &s) in self.fine.val.iter_mut().zip(&self.fine_slot) {
+            let f = (s >> 1) as usize;
+            *v = if s & 1 == 0 { m.upper[f] } else { m.lower[f] };
         }
         self.fine.invert_diagonal();
         if !self.built {
@@ -201,7 +183,7 @@ impl AmgPcg {
             let (done, rest) = self.levels.split_at_mut(l);
             let finer = done.last().map_or(&self.fine, |x| &x.a);
             let level = &mut rest[0];
-            finer.restrict_into(&level.agg, &level.position, &mut level.a, &mut self.sums);
+            finer.restrict_into(&level.agg, &level.position, &mut level.a);
             level.a.invert_diagonal();
         }
     }
@@ -214,7 +196,7 @@ impl AmgPcg {
         for i in 0..n {
             dense[(i, i)] = a.diag[i];
             for k in a.row(i) {
-                dense[(i, a.col[k] as usize)] += f64::from(a.val[k]);
+                dense[(i, a.col[k] as usize)] += a.val[k];
             }
         }
         dense.llt(Side::Lower).map_err(|e| {
@@ -241,11 +223,7 @@ impl AmgPcg {
         }
         let coarsest = self.coarsest_factor()?;
         let [r, z, p, q] = &mut self.cg;
-        let faces = &self.faces;
-        multiply(faces, m, x, r);
-        for (ri, b) in r.iter_mut().zip(&m.source) {
-            *ri = b - *ri;
-        }
+        self.fine.residual(&m.source, x, r);
         let r0 = norm(r);
         let mut report = AmgReport {
             iterations: 0,
@@ -272,7 +250,7 @@ impl AmgPcg {
             for (pi, zi) in p.iter_mut().zip(z.iter()) {
                 *pi = zi + beta * *pi;
             }
-            let (pq, pr) = multiply_dots(faces, m, p, q, r);
+            let (pq, pr) = self.fine.multiply_dots(p, q, r);
             if pq.is_nan() || pq <= 0.0 {
                 return Err(AmgError::Breakdown(format!("CG broke down (p.Ap = {pq})")));
             }
@@ -299,35 +277,6 @@ impl AmgPcg {
         }
         Ok(report)
     }
-}
-
-/// `out = A x` with the double-precision matrix `m` on the face addressing `faces`.
-fn multiply(faces: &[[u32; 2]], m: &FvMatrix, x: &[f64], out: &mut [f64]) {
-    for i in 0..x.len() {
-        out[i] = m.diag[i] * x[i];
-    }
-    for (f, &[p, n]) in faces.iter().enumerate() {
-        let (p, n) = (p as usize, n as usize);
-        out[p] += m.upper[f] * x[n];
-        out[n] += m.lower[f] * x[p];
-    }
-}
-
-/// `out = A x` ([`multiply`]), returning `(x.out, x.y)`.
-fn multiply_dots(
-    faces: &[[u32; 2]],
-    m: &FvMatrix,
-    x: &[f64],
-    out: &mut [f64],
-    y: &[f64],
-) -> (f64, f64) {
-    multiply(faces, m, x, out);
-    let (mut xo, mut xy) = (0.0, 0.0);
-    for i in 0..x.len() {
-        xo += x[i] * out[i];
-        xy += x[i] * y[i];
-    }
-    (xo, xy)
 }
 
 /// `a . b`.

@@ -87,94 +87,42 @@ fn solution_matches_a_dense_cholesky_solve() {
     }
 }
 
-/// A level's matrix as a dense matrix (diagonal and single-precision couplings).
-fn dense_level(a: &Csr) -> Mat<f64> {
-    let n = a.n();
-    let mut d = Mat::<f64>::zeros(n, n);
-    for i in 0..n {
-        d[(i, i)] = a.diag[i];
-        for k in a.row(i) {
-            d[(i, a.col[k] as usize)] += f64::from(a.val[k]);
-        }
-    }
-    d
-}
-
-/// Checks that `rounded` is `exact` with every coupling rounded toward minus infinity by at most
-/// one unit in the last place of single precision and the row sums kept.
-fn assert_rounded_with_row_sums(exact: &Mat<f64>, rounded: &Mat<f64>, what: &str) {
-    let n = exact.nrows();
-    for i in 0..n {
-        let (mut sum_exact, mut sum_rounded, mut scale) = (0.0, 0.0, 0.0);
-        for j in 0..n {
-            let (e, r) = (exact[(i, j)], rounded[(i, j)]);
-            (sum_exact, sum_rounded, scale) = (sum_exact + e, sum_rounded + r, scale + e.abs());
-            if i != j {
-                let ulp = e.abs() * f64::from(f32::EPSILON);
-                assert!(r <= e && e - r <= ulp, "{what} ({i}, {j}): {r} against {e}");
-            }
-        }
-        assert!(
-            (sum_exact - sum_rounded).abs() <= 1e-13 * scale,
-            "{what} row {i}: sum {sum_rounded} against {sum_exact}"
-        );
-    }
-}
-
 #[test]
 fn coarse_matrices_are_the_galerkin_product() {
-    // Aspect 0.3: couplings inexact in single precision. The finest level is the matrix rounded
-    // (couplings down, row sums kept); the first coarse level is the Galerkin product of the
-    // finest level's own matrix, rounded the same way.
     let (nx, ny) = (30, 20);
-    let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.3);
+    let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.5);
     let mut amg = AmgPcg::new(nx * ny, &owner, &neighbour);
     amg.refill(&m);
-    let fine = dense_level(&amg.fine);
-    assert_rounded_with_row_sums(&dense(&owner, &neighbour, &m), &fine, "finest");
-    // Dense P (piecewise constant) of the first coarse level, then P^T A P.
+    // Dense A and P (piecewise constant) of the first coarse level, then P^T A P.
     let level = &amg.levels[0];
     let (n, nc) = (nx * ny, level.a.n());
+    let a = dense(&owner, &neighbour, &m);
     let mut p = Mat::<f64>::zeros(n, nc);
     for (i, &g) in level.agg.iter().enumerate() {
         p[(i, g as usize)] = 1.0;
     }
-    let galerkin = p.transpose() * &fine * &p;
-    assert_rounded_with_row_sums(&galerkin, &dense_level(&level.a), "coarse");
+    let galerkin = p.transpose() * &a * &p;
+    let mut coarse = Mat::<f64>::zeros(nc, nc);
+    for i in 0..nc {
+        coarse[(i, i)] = level.a.diag[i];
+        for k in level.a.row(i) {
+            coarse[(i, level.a.col[k] as usize)] += level.a.val[k];
+        }
+    }
+    for i in 0..nc {
+        for j in 0..nc {
+            assert!(
+                (galerkin[(i, j)] - coarse[(i, j)]).abs() < 1e-12,
+                "({i}, {j})"
+            );
+        }
+    }
     // Every aggregate holds between one and (with joined leftovers) a handful of cells,
     // and the level is at most half the size of the fine one.
     let mut size = vec![0usize; nc];
     level.agg.iter().for_each(|&g| size[g as usize] += 1);
     assert!(size.iter().all(|&s| (1..=8).contains(&s)), "{size:?}");
     assert!(2 * nc <= n, "{nc} of {n}");
-}
-
-#[test]
-fn single_precision_couplings_keep_every_level_as_positive_definite_as_the_matrix() {
-    // A long, thin port-like Laplacian (1600 cells in a 800 x 2 strip, Dirichlet at one end): its
-    // smallest eigenvalue, about 3e-7 of the diagonal, is only five times the 2^-24 a rounding
-    // to nearest may take off. Rounding couplings down with row sums kept adds a positive
-    // semi-definite term, so no level's smallest eigenvalue falls below the matrix's (a coarse
-    // level's `P^T A P` has the matrix's at least, its aggregates holding one cell or more).
-    let (owner, neighbour, m) = laplacian(800, 2, 1.0, 0.37);
-    let exact = dense(&owner, &neighbour, &m);
-    let smallest = |a: &Mat<f64>| a.self_adjoint_eigenvalues(Side::Lower).unwrap()[0];
-    let lambda = smallest(&exact);
-    let diag_max = m.diag.iter().fold(0.0f64, |a, &d| a.max(d));
-    assert!(
-        lambda < 5.0 * f64::from(f32::EPSILON) * diag_max,
-        "{lambda}"
-    );
-    let mut amg = AmgPcg::new(m.diag.len(), &owner, &neighbour);
-    amg.refill(&m);
-    assert!(amg.levels.len() >= 3, "{:?}", amg.level_sizes());
-    for (l, a) in level_matrices(&amg).into_iter().enumerate() {
-        let level = smallest(&dense_level(a));
-        assert!(
-            level >= lambda - 1e-13 * diag_max,
-            "level {l}: smallest eigenvalue {level:e} below the matrix's {lambda:e}"
-        );
-    }
 }
 
 #[test]
