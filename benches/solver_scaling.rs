@@ -9,7 +9,9 @@
 //! [`REPEATS`] times and its fastest run is the one printed and fitted (the time per iteration of
 //! identical runs varies by 10-40 % on a shared VM; every run's is printed too).
 //! `cargo bench --bench solver_scaling -- --radial 28` runs one size (add `--iterations N` to stop
-//! after N outer iterations).
+//! after N outer iterations). `-- --rounds N` runs every size N times instead, in rounds (each
+//! round runs each size once, smallest first), so that a host that gets busier or quieter during
+//! the bench weighs on every size alike (about 8 minutes a round).
 
 use portdamp::case::Case;
 use portdamp::pipeline;
@@ -103,11 +105,30 @@ fn main() {
         "bytes/cell"
     );
     let exe = std::env::current_exe().unwrap();
+    let rounds = args
+        .iter()
+        .position(|a| a == "--rounds")
+        .map(|j| args[j + 1].parse::<usize>().expect("--rounds N"));
+    // The same solve several times per size; the fastest run stands for the size (on a shared
+    // machine noise only ever adds time).
+    let all_runs: Vec<Vec<_>> = match rounds {
+        Some(n) => {
+            let mut all = vec![Vec::new(); RADIAL.len()];
+            for _ in 0..n {
+                for (k, radial) in RADIAL.into_iter().enumerate() {
+                    all[k].push(run_child(&exe, radial));
+                }
+            }
+            all
+        }
+        None => RADIAL
+            .into_iter()
+            .zip(REPEATS)
+            .map(|(radial, repeats)| (0..repeats).map(|_| run_child(&exe, radial)).collect())
+            .collect(),
+    };
     let mut points = Vec::new();
-    for (radial, repeats) in RADIAL.into_iter().zip(REPEATS) {
-        // The same solve `repeats` times; the fastest run stands for the size (on a shared
-        // machine noise only ever adds time).
-        let runs: Vec<_> = (0..repeats).map(|_| run_child(&exe, radial)).collect();
+    for (radial, runs) in RADIAL.into_iter().zip(all_runs) {
         // The runs are the same deterministic solve; only their timing may differ.
         for r in &runs[1..] {
             assert_eq!(
