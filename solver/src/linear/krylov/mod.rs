@@ -19,7 +19,7 @@
 //! is the double-precision solution.
 //!
 //! [`BiCgStab::solve_vector`] solves the two components of an [`FvVectorMatrix`] side by side:
-//! the face loops ([`dilu`]) read the addressing and the shared coefficients once for both,
+//! the face loops (`dilu.rs`) read the addressing and the shared coefficients once for both,
 //! while each component keeps its own recurrence and stopping test, exactly as if solved alone.
 
 mod dilu;
