@@ -105,10 +105,12 @@ fn main() {
         "bytes/cell"
     );
     let exe = std::env::current_exe().unwrap();
-    let rounds = args
-        .iter()
-        .position(|a| a == "--rounds")
-        .map(|j| args[j + 1].parse::<usize>().expect("--rounds N"));
+    let rounds = args.iter().position(|a| a == "--rounds").map(|j| {
+        match args.get(j + 1).and_then(|v| v.parse::<usize>().ok()) {
+            Some(n) if n >= 1 => n,
+            _ => panic!("--rounds takes a number of rounds of at least 1"),
+        }
+    });
     // The same solve several times per size; the fastest run stands for the size (on a shared
     // machine noise only ever adds time).
     let all_runs: Vec<Vec<_>> = match rounds {

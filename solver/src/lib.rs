@@ -7,8 +7,9 @@
 //!   face area vector into an orthogonal part `E_f` and a non-orthogonal part `T_f`;
 //! - [`field`] and [`boundary`]: cell fields with boundary face values, and boundary conditions as
 //!   patch objects behind one trait;
-//! - [`matrix`] and [`terms`]: the `FvMatrix` on face addressing (a_P, a_N, source) built from
-//!   named terms (`convection`, `diffusion`, `source`), solved by [`linear`];
+//! - [`matrix`] and [`terms`]: the `FvMatrix` on face addressing (a_P, a_N, source) and the
+//!   momentum's `FvVectorMatrix` (shared a_N, a_P and source per component), built from named
+//!   terms (`convection`, `diffusion`, `source`), solved by [`linear`];
 //! - [`gradient`]: Green-Gauss gradients with the axisymmetric wedge side-face term;
 //! - [`momentum`], [`pressure`], [`simple`]: the two halves of SIMPLE(C) and the outer loop;
 //! - [`report`]: the integrals a user reads (pressure drops, port force, damping).

@@ -1,4 +1,4 @@
-//! Linear solvers for [`crate::matrix::FvMatrix`] systems.
+//! Linear solvers for the equations of [`crate::matrix`].
 //!
 //! - [`direct`]: faer sparse Cholesky / LU on a pattern built once, with the symbolic
 //!   factorisation reused: the pressure correction on small meshes, where an exact solve is cheap
@@ -8,7 +8,9 @@
 //! - [`krylov`]: preconditioned BiCGStab with OpenFOAM's diagonal-incomplete-LU (DILU) on the face
 //!   addressing: used for momentum and turbulence, which are diagonally dominant and only need a
 //!   modest residual reduction per outer iteration. Measured on the laminar port with 12k cells,
-//!   the simplicial sparse LU took 63 % of the run; BiCGStab-DILU brings it to a few percent.
+//!   the simplicial sparse LU took 63 % of the run; BiCGStab-DILU brings it to a few percent. It
+//!   runs its recurrence in single precision against double-precision residuals, and solves the
+//!   two momentum components side by side.
 
 pub mod amg;
 pub mod direct;

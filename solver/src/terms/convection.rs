@@ -22,8 +22,9 @@ pub fn convection(
     convection_into(mesh, phi, [psi], [grad], scheme, m.coefficients());
 }
 
-/// Adds `div(phi, u)` of the vector `u = (u_z, u_r)` to `m`: the upwind coefficients once, the
-/// deferred correction and the boundary terms per component, in one pass over the faces.
+/// Adds `div(phi, u)` of the vector `u = (u_z, u_r)` to `m`: the upwind coefficients once and
+/// the deferred correction of both components in one pass over the internal faces, then the
+/// boundary terms per component.
 pub fn vector_convection(
     mesh: &FvMesh,
     phi: &[f64],

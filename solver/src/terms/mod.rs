@@ -1,6 +1,10 @@
-//! Implicit finite-volume terms (`fvm::`) that add their contributions to an [`crate::matrix::FvMatrix`].
+//! Implicit finite-volume terms (`fvm::`) that add their contributions to an equation.
 //!
-//! Each term serves any scalar transported quantity (u_z, u_r, k, epsilon): the momentum and
+//! Convection and diffusion serve a scalar transported quantity (k, epsilon, p') in an
+//! [`crate::matrix::FvMatrix`] and the velocity (u_z, u_r) in an
+//! [`crate::matrix::FvVectorMatrix`], one implementation for both: the coefficients the
+//! components share are computed once, each component's diagonal, source and boundary terms in
+//! turn. The sources add to one equation's diagonal or right-hand side. The momentum and
 //! turbulence equations are sums of these calls.
 
 pub mod convection;

@@ -1,5 +1,7 @@
 //! BiCGStab (van der Vorst 1992) preconditioned with diagonal-incomplete LU (DILU), both on the
-//! face addressing of [`crate::matrix::FvMatrix`], as OpenFOAM's `PBiCGStab` + `DILU`.
+//! face addressing of an [`Ldu`] equation, as OpenFOAM's `PBiCGStab` + `DILU`. DILU assumes
+//! positive pivots, which the diagonally dominant, under-relaxed momentum and k-epsilon matrices
+//! give.
 //!
 //! DILU keeps the off-diagonals of `A` and modifies only the diagonal:
 //! `D_N <- D_N - upper_f lower_f / D_P` over faces in owner order, so `M = (D + L) D^-1 (D + U)`.
@@ -11,16 +13,20 @@
 //! Mixed precision, as OpenFOAM's SPDP build (double-precision fields, single-precision linear
 //! solvers): the residual `r = b - A x`, its normalisation and the solution `x` stay double
 //! precision; the Krylov recurrence (its vectors, the DILU factor and a copy of `A` rounded to
-//! single precision) runs in single precision, which halves the bytes of every pass after the
-//! set-up. The recurrence solves for the correction of `x` and stalls at single-precision
-//! round-off relative to the residual it starts from, far below the reduction of 10-100 an outer
-//! iteration asks for; a tighter target restarts it from the double-precision residual (iterative
-//! refinement, Carson & Higham 2018), so every tolerance stays reachable and a converged solve
-//! is the double-precision solution.
+//! single precision) runs in single precision, which halves the bytes its passes stream (only
+//! `x` is still read and written in double). The recurrence solves for the correction of `x`
+//! and stalls at single-precision round-off relative to the residual it starts from, far below
+//! the reduction of 10-100 an outer iteration asks for; a target below
+//! `RECURRENCE_REDUCTION` of a run's start restarts it from the double-precision residual
+//! (iterative refinement, Carson & Higham 2018), so tolerances down to double-precision
+//! round-off stay reachable and a converged solve is the double-precision solution. The
+//! recurrence works in absolute units: single precision's range (1e-38 to 3e38) is about 29
+//! orders of magnitude from the SI coefficients and residuals of these equations.
 //!
 //! [`BiCgStab::solve_vector`] solves the two components of an [`FvVectorMatrix`] side by side:
-//! the face loops (`dilu.rs`) read the addressing and the shared coefficients once for both,
-//! while each component keeps its own recurrence and stopping test, exactly as if solved alone.
+//! while both iterate, the face loops (`dilu.rs`) read the addressing and the shared
+//! coefficients once for both; each component keeps its own recurrence and stopping test,
+//! exactly as if solved alone, and the one that needs more iterations finishes alone.
 
 mod dilu;
 
@@ -55,18 +61,22 @@ impl Default for KrylovControls {
 /// Outcome of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KrylovReport {
-    /// Iterations used.
+    /// Iterations used, over every run of the recurrence.
     pub iterations: usize,
     /// Normalised residual before the solve.
     pub initial_residual: f64,
-    /// Normalised residual after the solve.
+    /// Normalised residual after the solve: the recurrence's estimate (in single precision,
+    /// within a small fraction of the target of the true one), or the double-precision residual
+    /// when the last restart met the target at once.
     pub final_residual: f64,
 }
 
 /// The reduction one run of the single-precision recurrence is asked for at most before the
-/// double-precision residual is recomputed. Its residual estimate drifts from the true one by
-/// about `2^-24` times the condition of the DILU-preconditioned matrix relative to where it
-/// started; 1e-3 leaves that a factor of 1e4 or more on these diagonally dominant matrices.
+/// double-precision residual is recomputed. Its residual estimate drifts from the true one at
+/// single-precision round-off relative to where it started (times the growth of its
+/// intermediate residuals); on the weakly dominant test matrix of this module, a run of 1e-4
+/// without restarts ended 2e-9 of its start away from the true residual, so 1e-3 leaves
+/// several orders of magnitude.
 const RECURRENCE_REDUCTION: f64 = 1e-3;
 
 /// BiCGStab-DILU workspace sized for a mesh. Its face loops read the mesh's 32-bit addressing
@@ -74,7 +84,7 @@ const RECURRENCE_REDUCTION: f64 = 1e-3;
 /// iteration at 160k cells 4 % faster (no change at 9.8k).
 #[derive(Debug, Clone)]
 pub struct BiCgStab {
-    /// The shared off-diagonal coefficients rounded to single precision.
+    /// The shared off-diagonal coefficients, upper and lower, rounded to single precision.
     upper: Vec<f32>,
     lower: Vec<f32>,
     /// Their double-precision sum per row (`A xbar = xbar (a_P + off_sum)`).
@@ -373,6 +383,12 @@ impl BiCgStab {
                     continue;
                 }
                 let beta = ((rho_new / l.rho) * (l.alpha / l.omega)) as f32;
+                if !beta.is_finite() {
+                    // Near-breakdown scalars beyond single precision's range end the run
+                    // (double precision would carry them only into an inf or NaN direction).
+                    l.active = false;
+                    continue;
+                }
                 l.rho = rho_new;
                 // p = r + beta (p - omega v). The first direction is r itself (p = v = 0), which
                 // r0 still holds at the second iteration: no copy into p until then.
@@ -402,6 +418,10 @@ impl BiCgStab {
                 l.alpha = l.rho / r0v;
                 // Fused loops: each vector is read once per update, norms gathered on the way.
                 let (alpha, alpha32) = (l.alpha, l.alpha as f32);
+                if !alpha32.is_finite() {
+                    l.active = false;
+                    continue;
+                }
                 let mut s_l1 = 0.0;
                 for i in 0..n {
                     v.s[i] = v.r[i] - alpha32 * v.v[i];
@@ -428,6 +448,10 @@ impl BiCgStab {
                 }
                 l.omega = if tt > 0.0 { ts / tt } else { 0.0 };
                 let (omega, omega32) = (l.omega, l.omega as f32);
+                if !omega32.is_finite() {
+                    l.active = false;
+                    continue;
+                }
                 let mut r_l1 = 0.0;
                 for i in 0..n {
                     l.x[i] += omega * f64::from(v.y[i]);
@@ -647,6 +671,38 @@ mod tests {
             assert_eq!(reports, reports_alone);
             assert_eq!([xz, xr], alone);
             assert_ne!(reports[0].iterations, reports[1].iterations, "{reports:?}");
+        }
+        // Both stopped by the iteration limit, and one component at its solution from the start
+        // (no iteration) while the other iterates.
+        let mut exact = vec![0.0; n];
+        DirectSolver::new(&mesh, Factorisation::Lu)
+            .solve(&a, &mut exact)
+            .unwrap();
+        let cases = [
+            (2, [vec![0.0; n], vec![0.0; n]]),
+            (2000, [exact.clone(), vec![0.0; n]]),
+        ];
+        for (max_iterations, guess) in cases {
+            let controls = KrylovControls {
+                tolerance: 1e-12,
+                relative_tolerance: 0.0,
+                max_iterations,
+            };
+            let mut alone = guess.clone();
+            let mut solver = BiCgStab::new(&mesh);
+            let reports_alone =
+                [0, 1].map(|c| solver.solve(&mesh, m.component(c), &mut alone[c], &controls));
+            let [mut xz, mut xr] = guess.clone();
+            let reports =
+                BiCgStab::new(&mesh).solve_vector(&mesh, &m, [&mut xz, &mut xr], &controls);
+            assert_eq!(reports, reports_alone);
+            assert_eq!([xz, xr], alone);
+            let iterations = reports.map(|r| r.iterations);
+            if max_iterations == 2 {
+                assert_eq!(iterations, [2, 2]);
+            } else {
+                assert!(iterations[0] == 0 && iterations[1] > 0, "{iterations:?}");
+            }
         }
     }
 }
