@@ -526,7 +526,7 @@ fn product<'l>(l: &'l mut Lane<'_>, input: Input) -> Product<'l> {
 mod tests {
     use super::*;
     use crate::linear::{DirectSolver, Factorisation};
-    use crate::matrix::FvMatrix;
+    use crate::matrix::{FvMatrix, FvVectorMatrix};
     use geometry::{Mesh, MeshControls, Outline, PortEnd};
 
     fn port_mesh() -> FvMesh {
@@ -632,13 +632,31 @@ mod tests {
         }
     }
 
+    /// Solves both components of `m` from `guess` alone and side by side, checks that the two
+    /// agree to the last bit, and returns the reports.
+    fn solve_both_ways(
+        mesh: &FvMesh,
+        m: &FvVectorMatrix,
+        guess: &[Vec<f64>; 2],
+        controls: &KrylovControls,
+    ) -> [KrylovReport; 2] {
+        let mut alone = guess.clone();
+        let mut solver = BiCgStab::new(mesh);
+        let reports_alone =
+            [0, 1].map(|c| solver.solve(mesh, m.component(c), &mut alone[c], controls));
+        let [mut xz, mut xr] = guess.clone();
+        let reports = BiCgStab::new(mesh).solve_vector(mesh, m, [&mut xz, &mut xr], controls);
+        assert_eq!(reports, reports_alone);
+        assert_eq!([xz, xr], alone);
+        reports
+    }
+
     #[test]
     fn a_vector_solve_is_two_scalar_solves_to_the_last_bit() {
         // Shared off-diagonals, different diagonals and sources: the second component has a
-        // strong sink (as the hoop term), so the two need different numbers of iterations and,
-        // at the tight tolerance, different numbers of double-precision restarts; sharing the
-        // face passes must not change a bit of either.
-        use crate::matrix::FvVectorMatrix;
+        // strong sink (as the hoop term), so the two need different numbers of iterations (and,
+        // at the tight tolerance, restart at different points); sharing the face passes must
+        // not change a bit of either.
         let mesh = port_mesh();
         let a = convection_diffusion_matrix(&mesh);
         let n = mesh.n_cells();
@@ -661,15 +679,7 @@ mod tests {
                 max_iterations: 2000,
             };
             let guess: [Vec<f64>; 2] = [vec![0.1; n], (0..n).map(|c| (c % 5) as f64).collect()];
-            let mut alone = guess.clone();
-            let mut solver = BiCgStab::new(&mesh);
-            let reports_alone =
-                [0, 1].map(|c| solver.solve(&mesh, m.component(c), &mut alone[c], &controls));
-            let [mut xz, mut xr] = guess.clone();
-            let reports =
-                BiCgStab::new(&mesh).solve_vector(&mesh, &m, [&mut xz, &mut xr], &controls);
-            assert_eq!(reports, reports_alone);
-            assert_eq!([xz, xr], alone);
+            let reports = solve_both_ways(&mesh, &m, &guess, &controls);
             assert_ne!(reports[0].iterations, reports[1].iterations, "{reports:?}");
         }
         // Both stopped by the iteration limit, and one component at its solution from the start
@@ -688,15 +698,7 @@ mod tests {
                 relative_tolerance: 0.0,
                 max_iterations,
             };
-            let mut alone = guess.clone();
-            let mut solver = BiCgStab::new(&mesh);
-            let reports_alone =
-                [0, 1].map(|c| solver.solve(&mesh, m.component(c), &mut alone[c], &controls));
-            let [mut xz, mut xr] = guess.clone();
-            let reports =
-                BiCgStab::new(&mesh).solve_vector(&mesh, &m, [&mut xz, &mut xr], &controls);
-            assert_eq!(reports, reports_alone);
-            assert_eq!([xz, xr], alone);
+            let reports = solve_both_ways(&mesh, &m, &guess, &controls);
             let iterations = reports.map(|r| r.iterations);
             if max_iterations == 2 {
                 assert_eq!(iterations, [2, 2]);
