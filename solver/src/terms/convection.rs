@@ -61,14 +61,14 @@ fn convection_into<const K: usize>(
         upper[f] += flux.min(0.0);
         lower[f] -= flux.max(0.0);
         let (upwind, downwind) = if flux >= 0.0 { (p, n) } else { (n, p) };
+        let face = FaceStencil {
+            f,
+            upwind,
+            downwind,
+        };
         for c in 0..K {
             diag[c][p] += flux.max(0.0);
             diag[c][n] += (-flux).max(0.0);
-            let face = FaceStencil {
-                f,
-                upwind,
-                downwind,
-            };
             let (psi_ud, psi_ho) = face_values(mesh, face, psi[c], grad[c], &limiter[c], scheme);
             let correction = flux * (psi_ho - psi_ud);
             source[c][p] -= correction;

@@ -183,9 +183,17 @@ struct Lane<'a> {
     done: bool,
 }
 
-/// The lanes still iterating, for the face loops.
-fn active<'l, 'a>(lanes: &'l mut [Lane<'a>]) -> Vec<&'l mut Lane<'a>> {
-    lanes.iter_mut().filter(|l| l.active).collect()
+/// One half-step of the recurrence for one lane: `x += c y` (double precision) and
+/// `out = a - c b` (single); returns `|out|_1`.
+fn correct(x: &mut [f64], y: &[f32], c: f64, out: &mut [f32], a: &[f32], b: &[f32]) -> f64 {
+    let c32 = c as f32;
+    let mut l1 = 0.0;
+    for i in 0..x.len() {
+        out[i] = a[i] - c32 * b[i];
+        x[i] += c * f64::from(y[i]);
+        l1 += f64::from(out[i].abs());
+    }
+    l1
 }
 
 fn dot(a: &[f32], b: &[f32]) -> f64 {
@@ -407,9 +415,9 @@ impl BiCgStab {
                 break;
             }
             let direction = if it == 1 { Input::R } else { Input::P };
-            Self::preconditioned_product(faces, off, &mut active(lanes), direction);
+            Self::preconditioned_product(faces, off, lanes, direction);
             for l in lanes.iter_mut().filter(|l| l.active) {
-                let (n, v) = (l.x.len(), &mut l.eq.v);
+                let v = &mut l.eq.v;
                 let r0v = dot(&v.r0, &v.v);
                 if r0v == 0.0 {
                     l.active = false;
@@ -417,17 +425,12 @@ impl BiCgStab {
                 }
                 l.alpha = l.rho / r0v;
                 // Fused loops: each vector is read once per update, norms gathered on the way.
-                let (alpha, alpha32) = (l.alpha, l.alpha as f32);
-                if !alpha32.is_finite() {
+                let alpha = l.alpha;
+                if !(alpha as f32).is_finite() {
                     l.active = false;
                     continue;
                 }
-                let mut s_l1 = 0.0;
-                for i in 0..n {
-                    v.s[i] = v.r[i] - alpha32 * v.v[i];
-                    l.x[i] += alpha * f64::from(v.y[i]);
-                    s_l1 += f64::from(v.s[i].abs());
-                }
+                let s_l1 = correct(l.x, &v.y, alpha, &mut v.s, &v.r, &v.v);
                 l.report.iterations += 1;
                 l.report.final_residual = s_l1 / l.norm;
                 if l.report.final_residual <= l.run_target {
@@ -437,7 +440,7 @@ impl BiCgStab {
             if lanes.iter().all(|l| !l.active) {
                 break;
             }
-            Self::preconditioned_product(faces, off, &mut active(lanes), Input::S);
+            Self::preconditioned_product(faces, off, lanes, Input::S);
             for l in lanes.iter_mut().filter(|l| l.active) {
                 let (n, v) = (l.x.len(), &mut l.eq.v);
                 let (mut tt, mut ts) = (0.0, 0.0);
@@ -447,17 +450,12 @@ impl BiCgStab {
                     ts += ti * si;
                 }
                 l.omega = if tt > 0.0 { ts / tt } else { 0.0 };
-                let (omega, omega32) = (l.omega, l.omega as f32);
-                if !omega32.is_finite() {
+                let omega = l.omega;
+                if !(omega as f32).is_finite() {
                     l.active = false;
                     continue;
                 }
-                let mut r_l1 = 0.0;
-                for i in 0..n {
-                    l.x[i] += omega * f64::from(v.y[i]);
-                    v.r[i] = v.s[i] - omega32 * v.t[i];
-                    r_l1 += f64::from(v.r[i].abs());
-                }
+                let r_l1 = correct(l.x, &v.y, omega, &mut v.r, &v.s, &v.t);
                 l.report.final_residual = r_l1 / l.norm;
                 if !l.report.final_residual.is_finite() {
                     l.active = false;
@@ -472,22 +470,23 @@ impl BiCgStab {
     }
 
     /// `y = M^-1 input`, then `v = A y` (for the direction) or `t = A y` (for s), for every
-    /// lane in `lanes`, sharing each face pass.
+    /// active lane of `lanes`, sharing each face pass.
     fn preconditioned_product(
         faces: &[[u32; 2]],
         off: [&[f32]; 2],
-        lanes: &mut [&mut Lane],
+        lanes: &mut [Lane],
         input: Input,
     ) {
         match lanes {
-            [a] => dilu::precondition(faces, off, [sweep(a, input)]),
-            [a, b] => dilu::precondition(faces, off, [sweep(a, input), sweep(b, input)]),
-            _ => unreachable!("one or two equations side by side"),
-        }
-        match lanes {
-            [a] => dilu::multiply(faces, off, [product(a, input)]),
-            [a, b] => dilu::multiply(faces, off, [product(a, input), product(b, input)]),
-            _ => unreachable!("one or two equations side by side"),
+            [a, b] if a.active && b.active => {
+                dilu::precondition(faces, off, [sweep(a, input), sweep(b, input)]);
+                dilu::multiply(faces, off, [product(a, input), product(b, input)]);
+            }
+            [a, ..] | [_, a] if a.active => {
+                dilu::precondition(faces, off, [sweep(a, input)]);
+                dilu::multiply(faces, off, [product(a, input)]);
+            }
+            _ => unreachable!("one or two equations side by side, one of them active"),
         }
     }
 }
