@@ -1,12 +1,15 @@
 //! One multigrid level's matrix: compressed rows with the diagonal apart, and its kernels
-//! (products, residuals, multicolour Gauss-Seidel, pairwise aggregation, Galerkin restriction).
+//! (products, residuals, pairwise aggregation, Galerkin restriction; the smoother is in
+//! `smoother.rs`).
+
+use super::smoother::SweepOrder;
 
 /// A neighbour is a candidate partner when its coupling is at least this fraction of the cell's
 /// strongest (Notay 2010 uses 0.25).
 const STRONG_COUPLING: f64 = 0.25;
 
-/// A level's matrix in compressed rows with the diagonal kept apart, and the multicolour order
-/// its Gauss-Seidel sweeps follow.
+/// A level's matrix in compressed rows with the diagonal kept apart, and the order its
+/// Gauss-Seidel sweeps follow.
 #[derive(Debug, Clone)]
 pub(crate) struct Csr {
     pub(crate) row_ptr: Vec<u32>,
@@ -15,12 +18,8 @@ pub(crate) struct Csr {
     pub(crate) diag: Vec<f64>,
     /// `1 / diag`, refreshed with the coefficients.
     pub(crate) inv_diag: Vec<f64>,
-    /// Rows grouped by colour (no two rows of a colour are coupled); empty until coloured.
-    pub(crate) order: Vec<u32>,
-    /// Where the second colour starts in `order` (the end of the first).
-    pub(crate) first_colour_end: usize,
-    /// Where the last colour starts in `order`.
-    pub(crate) last_colour_start: usize,
+    /// The smoother's row order; empty until [`Csr::colour`] sets it.
+    pub(crate) sweep: SweepOrder,
 }
 
 impl Csr {
@@ -32,9 +31,7 @@ impl Csr {
             val: vec![0.0; nnz],
             diag: vec![0.0; n],
             inv_diag: vec![0.0; n],
-            order: Vec::new(),
-            first_colour_end: 0,
-            last_colour_start: 0,
+            sweep: SweepOrder::default(),
         }
     }
 
@@ -70,23 +67,6 @@ impl Csr {
         }
     }
 
-    /// `coarse += P^T (b - A x)` (coarse zeroed first), skipping the rows of the last colour:
-    /// right after a forward sweep their residual is zero to round-off (each was relaxed last,
-    /// and no row of a colour reads another of that colour).
-    pub(crate) fn restrict_residual_after_sweep(
-        &self,
-        b: &[f64],
-        x: &[f64],
-        agg: &[u32],
-        coarse: &mut [f64],
-    ) {
-        coarse.fill(0.0);
-        for &i in &self.order[..self.last_colour_start] {
-            let i = i as usize;
-            coarse[agg[i] as usize] += b[i] - self.row_product(i, x);
-        }
-    }
-
     /// `out = A x`, returning `(x.out, x.y)`.
     pub(crate) fn multiply_dots(&self, x: &[f64], out: &mut [f64], y: &[f64]) -> (f64, f64) {
         let (mut xo, mut xy) = (0.0, 0.0);
@@ -98,68 +78,10 @@ impl Csr {
         (xo, xy)
     }
 
-    /// Greedy multicolouring: rows ordered colour by colour. A lexicographic Gauss-Seidel sweep
-    /// is one long dependency chain (each row waits for the division of the previous one: about
-    /// 10 ns a row, measured); within a colour no row reads another, so the sweep runs at
-    /// memory speed, and red-black-like orderings smooth a Laplacian at least as well.
-    pub(crate) fn colour(&mut self) {
-        const NONE: u32 = u32::MAX;
-        let n = self.n();
-        let mut colour = vec![NONE; n];
-        let mut used: Vec<usize> = Vec::new();
-        for i in 0..n {
-            used.clear();
-            used.extend(self.row(i).filter_map(|k| {
-                let c = colour[self.col[k] as usize];
-                (c != NONE).then_some(c as usize)
-            }));
-            colour[i] = (0..).find(|c| !used.contains(c)).unwrap_or(0) as u32;
-        }
-        let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by_key(|&i| colour[i as usize]);
-        let last = order.last().map_or(0, |&i| colour[i as usize]);
-        self.first_colour_end = order.partition_point(|&i| colour[i as usize] < 1);
-        self.last_colour_start = order.partition_point(|&i| colour[i as usize] < last);
-        self.order = order;
-    }
-
     /// Refreshes `inv_diag` from `diag`.
     pub(crate) fn invert_diagonal(&mut self) {
         for (inv, d) in self.inv_diag.iter_mut().zip(&self.diag) {
             *inv = 1.0 / d;
-        }
-    }
-
-    /// The forward Gauss-Seidel sweep from `x = 0` (x must be zero on entry): the rows of the
-    /// first colour read only zeros, so they take `b_i / a_ii` without their off-diagonal
-    /// product (the same numbers as [`Csr::gauss_seidel`]; half the rows of the checkerboard
-    /// of a quadrilateral mesh).
-    pub(crate) fn forward_sweep_from_zero(&self, b: &[f64], x: &mut [f64]) {
-        debug_assert!(
-            x.iter().all(|&v| v == 0.0),
-            "the sweep from zero needs x = 0"
-        );
-        let (first, rest) = self.order.split_at(self.first_colour_end);
-        for &i in first {
-            let i = i as usize;
-            x[i] = b[i] * self.inv_diag[i];
-        }
-        for &i in rest {
-            let i = i as usize;
-            x[i] = (b[i] - self.off_diagonal_product(i, x)) * self.inv_diag[i];
-        }
-    }
-
-    /// One Gauss-Seidel sweep on `A x = b` in colour order (`forward`) or its reverse.
-    pub(crate) fn gauss_seidel(&self, b: &[f64], x: &mut [f64], forward: bool) {
-        let mut relax = |i: u32| {
-            let i = i as usize;
-            x[i] = (b[i] - self.off_diagonal_product(i, x)) * self.inv_diag[i];
-        };
-        if forward {
-            self.order.iter().copied().for_each(&mut relax);
-        } else {
-            self.order.iter().rev().copied().for_each(&mut relax);
         }
     }
 

@@ -34,24 +34,17 @@ pub(crate) fn fine_cycle(
     r: &[f64],
     z: &mut [f64],
 ) {
-    if levels.is_empty() {
+    let Some((first, rest)) = levels.split_first_mut() else {
         // No coarse level (a mesh of at most `COARSEST_CELLS`, or aggregation stalled at once and
         // the mesh is below `MAX_DENSE_CELLS`): solve it exactly.
         z.copy_from_slice(r);
         let n = z.len();
         coarsest.solve_in_place(MatMut::from_column_major_slice_mut(z, n, 1));
         return;
-    }
-    z.fill(0.0);
-    fine.forward_sweep_from_zero(r, z);
-    if let Some((first, rest)) = levels.split_first_mut() {
-        fine.restrict_residual_after_sweep(r, z, &first.agg, &mut first.r);
-        coarse_correction(first, rest, coarsest);
-        for (zi, &a) in z.iter_mut().zip(&first.agg) {
-            *zi += first.z[a as usize];
-        }
-    }
-    fine.gauss_seidel(r, z, false);
+    };
+    fine.presmooth_and_restrict(r, z, &first.agg, &mut first.r);
+    coarse_correction(first, rest, coarsest);
+    fine.prolong_and_postsmooth(r, z, &first.agg, &first.z);
 }
 
 /// Solves approximately `A_l z_l = r_l` on `level`: densely on the coarsest, else by the K-cycle
@@ -120,17 +113,12 @@ fn cycle(level: &mut Level, rest: &mut [Level], coarsest: &Llt<f64>, which: Whic
         Which::R => (&level.r, &mut level.c),
         Which::W => (&level.w, &mut level.d),
     };
-    out.fill(0.0);
-    level.a.forward_sweep_from_zero(b, out);
     let (next, deeper) = rest
         .split_first_mut()
         .expect("cycle runs above the coarsest");
     level
         .a
-        .restrict_residual_after_sweep(b, out, &next.agg, &mut next.r);
+        .presmooth_and_restrict(b, out, &next.agg, &mut next.r);
     coarse_correction(next, deeper, coarsest);
-    for (oi, &a) in out.iter_mut().zip(&next.agg) {
-        *oi += next.z[a as usize];
-    }
-    level.a.gauss_seidel(b, out, false);
+    level.a.prolong_and_postsmooth(b, out, &next.agg, &next.z);
 }

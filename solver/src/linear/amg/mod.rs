@@ -20,7 +20,8 @@
 //! - *Coarse matrices*, refilled at every solve: Galerkin `A_c = P^T A P` with piecewise-constant
 //!   `P`, i.e. coefficients summed over the cells of two aggregates (a precomputed position map).
 //! - *Cycle*: one forward Gauss-Seidel sweep before and one backward sweep after the coarse
-//!   correction (a symmetric smoother; rows in multicolour order, see `csr.rs`); on coarse
+//!   correction (a symmetric smoother; rows in multicolour order block by block, the restriction
+//!   and prolongation fused into the sweeps, see `smoother.rs`); on coarse
 //!   levels the correction is itself up to two steps of flexible CG preconditioned by the next
 //!   level (Notay & Vassilevski 2008, "Recursive Krylov-based multigrid cycles", NLAA 15), which
 //!   makes plain aggregation converge independently of the mesh size; the coarsest level is
@@ -31,11 +32,12 @@
 //! module. Everything is allocated at set-up; a solve allocates only the small dense coarsest
 //! factor.
 //!
-//! Files: `csr.rs` (a level's matrix and kernels), `cycle.rs` (the K-cycle), this one (hierarchy,
-//! refill, outer CG).
+//! Files: `csr.rs` (a level's matrix and kernels), `smoother.rs` (the sweeps and their order),
+//! `cycle.rs` (the K-cycle), this one (hierarchy, refill, outer CG).
 
 mod csr;
 mod cycle;
+mod smoother;
 #[cfg(test)]
 mod tests;
 
@@ -44,6 +46,7 @@ use csr::Csr;
 use cycle::{fine_cycle, Level};
 use faer::linalg::solvers::Llt;
 use faer::{Mat, Side};
+use smoother::SWEEP_BLOCK_ROWS;
 
 /// Aggregation stops when a level has no more cells than this; that level is solved densely.
 pub const COARSEST_CELLS: usize = 64;
@@ -83,6 +86,8 @@ pub struct AmgPcg {
     /// Coarser levels, finest first (built at the first solve).
     levels: Vec<Level>,
     built: bool,
+    /// Rows per sweep block of the smoother ([`SWEEP_BLOCK_ROWS`]; smaller in tests).
+    sweep_block_rows: usize,
     /// The CG vectors: residual, preconditioned residual, direction, A times direction.
     cg: [Vec<f64>; 4],
 }
@@ -115,6 +120,7 @@ impl AmgPcg {
             fine_slot: slot,
             levels: Vec::new(),
             built: false,
+            sweep_block_rows: SWEEP_BLOCK_ROWS,
             cg: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
@@ -173,9 +179,9 @@ impl AmgPcg {
         self.fine.invert_diagonal();
         if !self.built {
             self.build_hierarchy();
-            self.fine.colour();
+            self.fine.colour(self.sweep_block_rows);
             for level in &mut self.levels {
-                level.a.colour();
+                level.a.colour(self.sweep_block_rows);
             }
             self.built = true;
         }

@@ -179,90 +179,146 @@ fn a_mesh_that_cannot_be_coarsened_is_reported() {
     );
 }
 
-#[test]
-fn the_fused_restriction_equals_residual_then_restriction() {
-    let (owner, neighbour, m) = laplacian(30, 18, 1.0, 0.4);
-    let n = m.diag.len();
-    let mut amg = AmgPcg::new(n, &owner, &neighbour);
-    amg.refill(&m);
-    let (fine, level) = (&amg.fine, &amg.levels[0]);
-    let mut x = vec![0.0; n];
-    fine.gauss_seidel(&m.source, &mut x, true);
-    let mut fused = vec![0.0; level.a.n()];
-    fine.restrict_residual_after_sweep(&m.source, &x, &level.agg, &mut fused);
-    let mut r = vec![0.0; n];
-    fine.residual(&m.source, &x, &mut r);
-    let mut plain = vec![0.0; level.a.n()];
-    for (i, &g) in level.agg.iter().enumerate() {
-        plain[g as usize] += r[i];
-    }
-    let scale = plain.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    for (a, b) in fused.iter().zip(&plain) {
-        assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
-    }
-}
-
 /// The hierarchy built from a 36 x 20 Laplacian of aspect 0.3 (several levels, more than two
-/// colours on the coarse ones).
-fn hierarchy_of_an_anisotropic_laplacian() -> AmgPcg {
+/// colours on the coarse ones), its smoother in sweep blocks of `block_rows` rows.
+fn hierarchy_of_an_anisotropic_laplacian(block_rows: usize) -> AmgPcg {
     let (owner, neighbour, m) = laplacian(36, 20, 1.0, 0.3);
     let mut amg = AmgPcg::new(36 * 20, &owner, &neighbour);
+    amg.sweep_block_rows = block_rows;
     amg.refill(&m);
     amg
 }
 
-/// The matrices of every level, finest first.
-fn level_matrices(amg: &AmgPcg) -> Vec<&Csr> {
-    std::iter::once(&amg.fine)
-        .chain(amg.levels.iter().map(|l| &l.a))
+/// Every level's matrix with the aggregates of the level below it (the last level's are made
+/// up: any piecewise-constant prolongation serves the smoother's tests), finest first.
+fn levels_and_aggregates(amg: &AmgPcg) -> Vec<(&Csr, Vec<u32>)> {
+    let matrices = std::iter::once(&amg.fine).chain(amg.levels.iter().map(|l| &l.a));
+    matrices
+        .enumerate()
+        .map(|(l, a)| match amg.levels.get(l) {
+            Some(below) => (a, below.agg.clone()),
+            None => (a, (0..a.n() as u32).map(|i| i / 3).collect()),
+        })
         .collect()
 }
 
+/// Sweep blocks of one row, of a few rows (couplings reaching many blocks), and of the whole level.
+const BLOCK_SIZES: [usize; 3] = [1, 7, SWEEP_BLOCK_ROWS];
+
 #[test]
-fn the_last_colour_has_no_residual_after_a_forward_sweep() {
-    // What `restrict_residual_after_sweep` relies on, on every level: rows of the last colour
-    // are not coupled to each other, so the forward sweep that relaxes them last zeroes their
-    // residual.
-    let amg = hierarchy_of_an_anisotropic_laplacian();
-    for (l, a) in level_matrices(&amg).into_iter().enumerate() {
-        let n = a.n();
-        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
-        let mut x = vec![0.0; n];
-        a.gauss_seidel(&b, &mut x, true);
-        let mut r = vec![0.0; n];
-        a.residual(&b, &x, &mut r);
-        let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-        let (before, last) = a.order.split_at(a.last_colour_start);
-        assert!(!last.is_empty(), "level {l}");
-        for &i in last {
-            let ri = r[i as usize];
-            assert!(ri.abs() <= 1e-12 * scale, "level {l} row {i}: {ri}");
+fn the_fused_presmoothing_is_a_sweep_from_zero_then_a_restriction() {
+    for block_rows in BLOCK_SIZES {
+        let amg = hierarchy_of_an_anisotropic_laplacian(block_rows);
+        for (l, (a, agg)) in levels_and_aggregates(&amg).into_iter().enumerate() {
+            let n = a.n();
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).sin() + 0.1).collect();
+            // Whatever x holds on entry, the fused sweep starts from zero.
+            let mut fused = vec![1e3; n];
+            let mut coarse_fused = vec![0.0; n.div_ceil(2)];
+            a.presmooth_and_restrict(&b, &mut fused, &agg, &mut coarse_fused);
+            let mut plain = vec![0.0; n];
+            a.gauss_seidel(&b, &mut plain, true);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&fused),
+                bits(&plain),
+                "blocks of {block_rows}, level {l}"
+            );
+            let mut r = vec![0.0; n];
+            a.residual(&b, &plain, &mut r);
+            let mut coarse_plain = vec![0.0; coarse_fused.len()];
+            for (i, &g) in agg.iter().enumerate() {
+                coarse_plain[g as usize] += r[i];
+            }
+            let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (x, y) in coarse_fused.iter().zip(&coarse_plain) {
+                assert!(
+                    (x - y).abs() <= 1e-12 * scale,
+                    "blocks of {block_rows}, level {l}: {x} vs {y}"
+                );
+            }
+            // ...and the check is not vacuous: the sweep leaves a residual to restrict.
+            assert!(coarse_plain.iter().any(|v| v.abs() > 1e-6 * scale));
         }
-        // ...and the other colours do see a residual (the check is not vacuous).
-        let seen = before
-            .iter()
-            .fold(0.0f64, |s, &i| s.max(r[i as usize].abs()));
-        assert!(seen > 1e-6 * scale, "level {l}");
     }
 }
 
 #[test]
-fn the_sweep_from_zero_is_the_full_forward_sweep_on_every_level() {
-    // `forward_sweep_from_zero` skips the first colour's products: those read only zeros, so
-    // the result must be the full sweep's to the bit, and the first colour must be a strict
-    // part of the rows (else nothing is skipped or nothing is smoothed).
-    let amg = hierarchy_of_an_anisotropic_laplacian();
-    for (l, a) in level_matrices(&amg).into_iter().enumerate() {
-        let n = a.n();
-        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).sin() + 0.1).collect();
-        let (mut full, mut skipped) = (vec![0.0; n], vec![0.0; n]);
-        a.gauss_seidel(&b, &mut full, true);
-        a.forward_sweep_from_zero(&b, &mut skipped);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&full), bits(&skipped), "level {l}");
+fn the_fused_postsmoothing_is_a_prolongation_then_a_backward_sweep() {
+    for block_rows in BLOCK_SIZES {
+        let amg = hierarchy_of_an_anisotropic_laplacian(block_rows);
+        for (l, (a, agg)) in levels_and_aggregates(&amg).into_iter().enumerate() {
+            let n = a.n();
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+            let coarse: Vec<f64> = (0..n.div_ceil(2)).map(|c| (c as f64 * 1.3).sin()).collect();
+            let start: Vec<f64> = (0..n).map(|i| 0.01 * i as f64).collect();
+            let mut fused = start.clone();
+            a.prolong_and_postsmooth(&b, &mut fused, &agg, &coarse);
+            let mut plain: Vec<f64> = start
+                .iter()
+                .zip(&agg)
+                .map(|(x, &g)| x + coarse[g as usize])
+                .collect();
+            a.gauss_seidel(&b, &mut plain, false);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&fused),
+                bits(&plain),
+                "blocks of {block_rows}, level {l}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_sweep_order_groups_each_block_by_colour() {
+    // Each block's order is a permutation of its own rows, and the colouring leaves about half of
+    // a quadrilateral level's rows (a checkerboard's colour) to the shortcuts, reading only zeros
+    // from x = 0 and a zero residual after the forward sweep: all but those of the grid line
+    // coupled to the block before (or after), with blocks of ten grid lines or the whole level.
+    for block_rows in [360, SWEEP_BLOCK_ROWS] {
+        let amg = hierarchy_of_an_anisotropic_laplacian(block_rows);
+        let s = &amg.fine.sweep;
+        let n = amg.fine.n();
+        assert_eq!(s.lag, 36usize.div_ceil(block_rows));
+        for (k, rows) in s.order.chunks(block_rows).enumerate() {
+            let mut sorted = rows.to_vec();
+            sorted.sort_unstable();
+            let own: Vec<u32> = (k * block_rows..(k * block_rows + rows.len()) as usize)
+                .map(|i| i as u32)
+                .collect();
+            assert_eq!(sorted, own, "block {k}");
+        }
+        let first = s
+            .from_zero_end
+            .iter()
+            .enumerate()
+            .map(|(k, &e)| e - k * block_rows);
+        let last = s
+            .settled_start
+            .iter()
+            .enumerate()
+            .map(|(k, &st)| ((k + 1) * block_rows).min(n) - st);
+        let (first, last): (usize, usize) = (first.sum(), last.sum());
         assert!(
-            a.first_colour_end > 0 && a.first_colour_end < n,
-            "level {l}"
+            first >= 2 * n / 5 && last >= 2 * n / 5,
+            "{first} and {last} of {n}"
         );
+    }
+}
+
+#[test]
+fn small_sweep_blocks_solve_as_well() {
+    let (nx, ny) = (40, 24);
+    let (owner, neighbour, m) = laplacian(nx, ny, 1.0, 0.25);
+    let exact = dense_solve(&owner, &neighbour, &m);
+    let mut amg = AmgPcg::new(nx * ny, &owner, &neighbour);
+    amg.sweep_block_rows = 13;
+    let mut x = vec![0.0; nx * ny];
+    let rep = amg.solve(&m, &mut x, 1e-12, 0.0, 200).unwrap();
+    assert!(rep.relative_residual <= 1e-12, "{rep:?}");
+    let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for (a, b) in x.iter().zip(&exact) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
     }
 }
