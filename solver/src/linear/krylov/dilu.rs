@@ -6,6 +6,39 @@
 //! Faces are sorted by owner with owner < neighbour, so the DILU factorisation and its forward
 //! sweep run over the faces in order and the backward sweep in reverse.
 
+/// Each row's faces in the owner-sorted face list and how far the faces reach.
+#[derive(Debug, Clone)]
+pub(super) struct Rows {
+    /// Row i owns faces `owner_start[i]..owner_start[i + 1]`.
+    pub owner_start: Vec<u32>,
+    /// The largest `neighbour - owner` of any face.
+    pub bandwidth: usize,
+}
+
+impl Rows {
+    /// The rows of `n` cells with internal faces `faces`, which must be sorted by owner with
+    /// owner < neighbour (the mesh's face order; the sweeps rely on it).
+    pub fn new(n: usize, faces: &[[u32; 2]]) -> Rows {
+        let mut owner_start = vec![0u32; n + 1];
+        let mut bandwidth = 0;
+        for (f, &[p, nb]) in faces.iter().enumerate() {
+            assert!(
+                p < nb && (f == 0 || faces[f - 1][0] <= p),
+                "face {f}: faces must be sorted by owner, owner < neighbour"
+            );
+            owner_start[p as usize + 1] += 1;
+            bandwidth = bandwidth.max((nb - p) as usize);
+        }
+        for i in 0..n {
+            owner_start[i + 1] += owner_start[i];
+        }
+        Rows {
+            owner_start,
+            bandwidth,
+        }
+    }
+}
+
 /// One equation's arrays in the set-up pass.
 pub(super) struct SetUp<'a> {
     /// Its double-precision diagonal and the guess.
@@ -37,10 +70,12 @@ pub(super) fn factorise_and_multiply<const K: usize>(
         }
     }
     off_sum.fill(0.0);
-    for (f, &[p, n]) in faces.iter().enumerate() {
+    let rounded = upper32.iter_mut().zip(lower32.iter_mut());
+    for ((&[p, n], (&u, &lo)), (u32_, lo32)) in
+        faces.iter().zip(upper.iter().zip(lower)).zip(rounded)
+    {
         let (p, n) = (p as usize, n as usize);
-        let (u, lo) = (upper[f], lower[f]);
-        (upper32[f], lower32[f]) = (u as f32, lo as f32);
+        (*u32_, *lo32) = (u as f32, lo as f32);
         off_sum[p] += u;
         off_sum[n] += lo;
         for l in lanes.iter_mut() {
@@ -52,14 +87,93 @@ pub(super) fn factorise_and_multiply<const K: usize>(
     sums
 }
 
+/// One equation's arrays in `w = M^-1 r`, `out = A w`.
+pub(super) struct PreconditionedProduct<'a> {
+    /// The inverted DILU diagonal and the rounded `a_P`.
+    pub r_diag: &'a [f32],
+    pub diag: &'a [f32],
+    pub r: &'a [f32],
+    pub w: &'a mut [f32],
+    pub out: &'a mut [f32],
+}
+
+/// Rows per chunk of the fused passes: small enough that a chunk's rows and faces stay in
+/// cache from one loop over them to the next, large enough that the loops stay long.
+pub(super) const CHUNK_ROWS: usize = 512;
+
+/// `w = M^-1 r` by the DILU forward and backward sweeps, then `out = A w`, in two face passes
+/// instead of five, each over chunks of [`CHUNK_ROWS`] rows and their faces (row i owns faces
+/// `owner_start[i]..owner_start[i + 1]`). The forward sweep sets `w = r_diag r` on the rows a
+/// chunk's faces reach (`bandwidth` on) before sweeping them; in the backward sweep every `w`
+/// from a chunk's first row on is final once the chunk is swept, so the chunk's product rows
+/// and faces follow at once, while they are in cache. The sweeps' arithmetic is the separate
+/// face loops'; `out` sums the same terms in another order.
+pub(super) fn preconditioned_product<const K: usize>(
+    faces: &[[u32; 2]],
+    rows: &Rows,
+    [upper, lower]: [&[f32]; 2],
+    mut lanes: [PreconditionedProduct<'_>; K],
+) {
+    let (owner_start, bandwidth) = (&rows.owner_start, rows.bandwidth);
+    let n = owner_start.len() - 1;
+    let chunks = n.div_ceil(CHUNK_ROWS);
+    let chunk = |c: usize| {
+        let (a, b) = (c * CHUNK_ROWS, ((c + 1) * CHUNK_ROWS).min(n));
+        (a..b, owner_start[a] as usize..owner_start[b] as usize)
+    };
+    let mut ready = 0;
+    for c in 0..chunks {
+        let (cells, own) = chunk(c);
+        let reach = (cells.end + bandwidth).min(n);
+        for l in lanes.iter_mut() {
+            for j in ready..reach {
+                l.w[j] = l.r_diag[j] * l.r[j];
+            }
+        }
+        ready = ready.max(reach);
+        for (&[p, nb], &lo) in faces[own.clone()].iter().zip(&lower[own]) {
+            let (p, nb) = (p as usize, nb as usize);
+            for l in lanes.iter_mut() {
+                l.w[nb] -= l.r_diag[nb] * lo * l.w[p];
+            }
+        }
+    }
+    for c in (0..chunks).rev() {
+        let (cells, own) = chunk(c);
+        for (&[p, nb], &u) in faces[own.clone()].iter().zip(&upper[own.clone()]).rev() {
+            let (p, nb) = (p as usize, nb as usize);
+            for l in lanes.iter_mut() {
+                l.w[p] -= l.r_diag[p] * u * l.w[nb];
+            }
+        }
+        // The chunk's rows of `A w`; the rows before it add their lower terms when swept.
+        for l in lanes.iter_mut() {
+            for i in cells.clone() {
+                l.out[i] = l.diag[i] * l.w[i];
+            }
+        }
+        let coefficients = upper[own.clone()].iter().zip(&lower[own.clone()]);
+        for (&[p, nb], (&u, &lo)) in faces[own].iter().zip(coefficients) {
+            let (p, nb) = (p as usize, nb as usize);
+            for l in lanes.iter_mut() {
+                l.out[p] += u * l.w[nb];
+                l.out[nb] += lo * l.w[p];
+            }
+        }
+    }
+}
+
 /// One equation's arrays in `w = M^-1 r`.
+#[cfg(test)]
 pub(super) struct Sweep<'a> {
     pub r_diag: &'a [f32],
     pub r: &'a [f32],
     pub w: &'a mut [f32],
 }
 
-/// `w = M^-1 r` by the DILU forward and backward sweeps (`r_diag` is the inverted DILU diagonal).
+/// `w = M^-1 r` by the DILU forward and backward sweeps (`r_diag` is the inverted DILU diagonal),
+/// a face loop at a time: the reference [`preconditioned_product`] is tested against.
+#[cfg(test)]
 pub(super) fn precondition<const K: usize>(
     faces: &[[u32; 2]],
     [upper, lower]: [&[f32]; 2],
@@ -87,13 +201,15 @@ pub(super) fn precondition<const K: usize>(
 }
 
 /// One equation's arrays in `out = A x`.
+#[cfg(test)]
 pub(super) struct Product<'a> {
     pub diag: &'a [f32],
     pub x: &'a [f32],
     pub out: &'a mut [f32],
 }
 
-/// `out = A x` in single precision.
+/// `out = A x` in single precision (the reference, as [`precondition`]).
+#[cfg(test)]
 pub(super) fn multiply<const K: usize>(
     faces: &[[u32; 2]],
     [upper, lower]: [&[f32]; 2],

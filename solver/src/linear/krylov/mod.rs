@@ -32,7 +32,7 @@ mod dilu;
 
 use crate::fvmesh::FvMesh;
 use crate::matrix::{FvVectorMatrix, Ldu};
-use dilu::{Product, SetUp, Sweep};
+use dilu::{PreconditionedProduct, Rows, SetUp};
 
 /// Stopping rules of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +91,8 @@ pub struct BiCgStab {
     off_sum: Vec<f64>,
     /// One workspace per equation solved side by side (a second one at the first vector solve).
     equations: Vec<Equation>,
+    /// Each row's faces, for the fused sweeps.
+    rows: Rows,
 }
 
 /// The arrays of one equation.
@@ -223,6 +225,7 @@ impl BiCgStab {
             lower: vec![0.0; ni],
             off_sum: vec![0.0; n],
             equations: vec![Equation::new(n)],
+            rows: Rows::new(n, &mesh.face_cells),
         }
     }
 
@@ -345,7 +348,7 @@ impl BiCgStab {
                 break;
             }
             let ran = lanes.each_ref().map(|l| l.active);
-            Self::recurrence(faces, off32, &mut lanes);
+            Self::recurrence(faces, &self.rows, off32, &mut lanes);
             let mut restart = false;
             for (l, ran) in lanes.iter_mut().zip(ran) {
                 if !ran {
@@ -377,7 +380,7 @@ impl BiCgStab {
     /// One run of the single-precision recurrence for every active lane, from the residual in
     /// its `r` (with `r0 = r` and `rr = r . r`), correcting its `x` in double precision, until its
     /// normalised residual estimate is at most its `run_target` or its `budget` is spent.
-    fn recurrence(faces: &[[u32; 2]], off: [&[f32]; 2], lanes: &mut [Lane]) {
+    fn recurrence(faces: &[[u32; 2]], rows: &Rows, off: [&[f32]; 2], lanes: &mut [Lane]) {
         for it in 1.. {
             for l in lanes.iter_mut().filter(|l| l.active) {
                 if it > l.budget {
@@ -415,7 +418,7 @@ impl BiCgStab {
                 break;
             }
             let direction = if it == 1 { Input::R } else { Input::P };
-            Self::preconditioned_product(faces, off, lanes, direction);
+            Self::preconditioned_product(faces, rows, off, lanes, direction);
             for l in lanes.iter_mut().filter(|l| l.active) {
                 let v = &mut l.eq.v;
                 let r0v = dot(&v.r0, &v.v);
@@ -440,7 +443,7 @@ impl BiCgStab {
             if lanes.iter().all(|l| !l.active) {
                 break;
             }
-            Self::preconditioned_product(faces, off, lanes, Input::S);
+            Self::preconditioned_product(faces, rows, off, lanes, Input::S);
             for l in lanes.iter_mut().filter(|l| l.active) {
                 let (n, v) = (l.x.len(), &mut l.eq.v);
                 let (mut tt, mut ts) = (0.0, 0.0);
@@ -473,50 +476,41 @@ impl BiCgStab {
     /// active lane of `lanes`, sharing each face pass.
     fn preconditioned_product(
         faces: &[[u32; 2]],
+        rows: &Rows,
         off: [&[f32]; 2],
         lanes: &mut [Lane],
         input: Input,
     ) {
         match lanes {
             [a, b] if a.active && b.active => {
-                dilu::precondition(faces, off, [sweep(a, input), sweep(b, input)]);
-                dilu::multiply(faces, off, [product(a, input), product(b, input)]);
+                dilu::preconditioned_product(
+                    faces,
+                    rows,
+                    off,
+                    [arrays(a, input), arrays(b, input)],
+                );
             }
             [a, ..] | [_, a] if a.active => {
-                dilu::precondition(faces, off, [sweep(a, input)]);
-                dilu::multiply(faces, off, [product(a, input)]);
+                dilu::preconditioned_product(faces, rows, off, [arrays(a, input)]);
             }
             _ => unreachable!("one or two equations side by side, one of them active"),
         }
     }
 }
 
-/// The arrays of `y = M^-1 input` of one lane.
-fn sweep<'l>(l: &'l mut Lane<'_>, input: Input) -> Sweep<'l> {
+/// The arrays of `y = M^-1 input` and of `A y` into `v` (direction) or `t` (for s) of one lane.
+fn arrays<'l>(l: &'l mut Lane<'_>, input: Input) -> PreconditionedProduct<'l> {
     let v = &mut l.eq.v;
-    let r = match input {
-        Input::R => &v.r,
-        Input::P => &v.p,
-        Input::S => &v.s,
+    let (r, out) = match input {
+        Input::R => (&v.r, &mut v.v),
+        Input::P => (&v.p, &mut v.v),
+        Input::S => (&v.s, &mut v.t),
     };
-    Sweep {
+    PreconditionedProduct {
         r_diag: &l.eq.r_diag,
+        diag: &l.eq.diag,
         r,
         w: &mut v.y,
-    }
-}
-
-/// The arrays of `A y` into `v` (direction) or `t` (for s) of one lane.
-fn product<'l>(l: &'l mut Lane<'_>, input: Input) -> Product<'l> {
-    let v = &mut l.eq.v;
-    let out = if input == Input::S {
-        &mut v.t
-    } else {
-        &mut v.v
-    };
-    Product {
-        diag: &l.eq.diag,
-        x: &v.y,
         out,
     }
 }

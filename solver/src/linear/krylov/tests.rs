@@ -182,3 +182,105 @@ fn a_vector_solve_is_two_scalar_solves_to_the_last_bit() {
         }
     }
 }
+
+#[test]
+fn the_fused_preconditioned_product_is_the_two_sweeps_then_the_product() {
+    // One and two lanes: the fused passes give the separate face loops' `w` to the bit and their
+    // `A w` to single-precision round-off of each row's terms (the same terms, summed in
+    // another order).
+    let mesh = port_mesh();
+    let m = convection_diffusion_matrix(&mesh);
+    let (n, ni) = (mesh.n_cells(), mesh.n_internal());
+    let faces = &mesh.face_cells;
+    let rows = Rows::new(n, faces);
+    assert!(
+        rows.bandwidth > 1,
+        "the mesh couples rows beyond their neighbours"
+    );
+    let (mut upper, mut lower) = (vec![0.0f32; ni], vec![0.0f32; ni]);
+    let (mut diag, mut r_diag, mut a_x) = (vec![0.0f32; n], vec![0.0f32; n], vec![0.0; n]);
+    let x = vec![0.0; n];
+    let set_up = SetUp {
+        diag: &m.diag,
+        x: &x,
+        diag32: &mut diag,
+        dilu: &mut r_diag,
+        a_x: &mut a_x,
+    };
+    let mut off_sum = vec![0.0; n];
+    dilu::factorise_and_multiply(
+        faces,
+        [&m.upper, &m.lower],
+        [&mut upper, &mut lower],
+        &mut off_sum,
+        [set_up],
+    );
+    r_diag.iter_mut().for_each(|d| *d = 1.0 / *d);
+    let off = [upper.as_slice(), lower.as_slice()];
+    let inputs: [Vec<f32>; 2] =
+        std::array::from_fn(|k| (0..n).map(|i| ((i * (7 + k)) % 13) as f32 - 6.3).collect());
+    let reference = |r: &[f32]| {
+        let (mut w, mut out) = (vec![0.0f32; n], vec![0.0f32; n]);
+        let sweep = dilu::Sweep {
+            r_diag: &r_diag,
+            r,
+            w: &mut w,
+        };
+        dilu::precondition(faces, off, [sweep]);
+        let product = dilu::Product {
+            diag: &diag,
+            x: &w,
+            out: &mut out,
+        };
+        dilu::multiply(faces, off, [product]);
+        (w, out)
+    };
+    let expected = inputs.each_ref().map(|r| reference(r));
+    let mut fused: [(Vec<f32>, Vec<f32>); 2] =
+        std::array::from_fn(|_| (vec![9.0; n], vec![9.0; n]));
+    let check = |fused: &[(Vec<f32>, Vec<f32>)], lanes: usize| {
+        for k in 0..lanes {
+            let ((w, out), (w_ref, out_ref)) = (&fused[k], &expected[k]);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(w), bits(w_ref), "{lanes} lanes, lane {k}: w");
+            // Each row's scale: |a_P w_i| + sum |a_ij w_j|.
+            let mut scale: Vec<f32> = (0..n).map(|i| (diag[i] * w_ref[i]).abs()).collect();
+            for (f, &[p, q]) in faces.iter().enumerate() {
+                let (p, q) = (p as usize, q as usize);
+                scale[p] += (upper[f] * w_ref[q]).abs();
+                scale[q] += (lower[f] * w_ref[p]).abs();
+            }
+            for i in 0..n {
+                let e = (out[i] - out_ref[i]).abs();
+                assert!(
+                    e <= 4.0 * f32::EPSILON * scale[i],
+                    "{lanes} lanes, lane {k}, row {i}: {} vs {}",
+                    out[i],
+                    out_ref[i]
+                );
+            }
+        }
+    };
+    fn lane<'a>(
+        [r_diag, diag, r]: [&'a [f32]; 3],
+        (w, out): &'a mut (Vec<f32>, Vec<f32>),
+    ) -> PreconditionedProduct<'a> {
+        PreconditionedProduct {
+            r_diag,
+            diag,
+            r,
+            w,
+            out,
+        }
+    }
+    let [a, _] = &mut fused;
+    dilu::preconditioned_product(faces, &rows, off, [lane([&r_diag, &diag, &inputs[0]], a)]);
+    check(&fused, 1);
+    let [a, b] = &mut fused;
+    let lanes = [
+        lane([&r_diag, &diag, &inputs[0]], a),
+        lane([&r_diag, &diag, &inputs[1]], b),
+    ];
+    dilu::preconditioned_product(faces, &rows, off, lanes);
+    check(&fused, 2);
+}
