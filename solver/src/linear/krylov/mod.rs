@@ -6,7 +6,8 @@
 //! DILU keeps the off-diagonals of `A` and modifies only the diagonal:
 //! `D_N <- D_N - upper_f lower_f / D_P` over faces in owner order, so `M = (D + L) D^-1 (D + U)`.
 //! Faces are stored sorted by owner with owner < neighbour, which makes the forward and backward
-//! sweeps a single pass over the faces each. Written by hand because no Rust crate offers a
+//! sweeps a single pass over the faces each, and each preconditioned product `A M^-1 v` two
+//! passes: the product rides along with the backward sweep (`dilu.rs`). Written by hand because no Rust crate offers a
 //! Krylov solver on this (lduMatrix) storage, and converting to CSR every iteration would cost
 //! more than the solve.
 //!
