@@ -41,50 +41,113 @@ impl Rows {
 
 /// One equation's arrays in the set-up pass.
 pub(super) struct SetUp<'a> {
-    /// Its double-precision diagonal and the guess.
+    /// Its double-precision diagonal, right-hand side and guess.
     pub diag: &'a [f64],
+    pub source: &'a [f64],
     pub x: &'a [f64],
-    /// Out: the diagonal rounded to single precision, the DILU diagonal (not inverted) and `A x`.
+    /// Out: the diagonal rounded to single precision, the inverted DILU diagonal, `A x`, and the
+    /// residual `b - A x` rounded to single precision twice (`r` and the shadow `r0`).
     pub diag32: &'a mut [f32],
-    pub dilu: &'a mut [f32],
+    pub r_diag: &'a mut [f32],
     pub a_x: &'a mut [f64],
+    pub r: &'a mut [f32],
+    pub r0: &'a mut [f32],
 }
 
-/// The set-up in one cell pass and one face pass: the shared coefficients rounded to single
-/// precision and summed per row (`off_sum`, double precision), and per equation its rounded
-/// diagonal, its DILU diagonal `D_N <- D_N - upper_f lower_f / D_P` and `A x`; returns each
-/// equation's `sum_i x_i`.
-pub(super) fn factorise_and_multiply<const K: usize>(
+/// What the set-up returns per equation.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Initial {
+    /// OpenFOAM's normalisation factor `sum |A x - A xbar| + |b - A xbar|` (`xbar` = the mean of
+    /// x, `A xbar = xbar` times the row sum), without the guard against zero.
+    pub norm: f64,
+    /// `|b - A x|_1` and `r . r` of the rounded residual.
+    pub r_l1: f64,
+    pub rr: f64,
+}
+
+/// Residual entry `ri` rounded into `r` and `r0`, its norms accumulated.
+#[inline(always)]
+pub(super) fn round_residual(ri: f64, r: &mut f32, r0: &mut f32, r_l1: &mut f64, rr: &mut f64) {
+    *r_l1 += ri.abs();
+    *r = ri as f32;
+    *r0 = *r;
+    *rr += f64::from(*r) * f64::from(*r);
+}
+
+/// The set-up in one pass over the faces, by chunks of [`CHUNK_ROWS`] rows (after one over x for
+/// its mean): the shared coefficients rounded to single precision and summed per row
+/// (`off_sum`, double precision), and per equation its rounded diagonal, the DILU factor
+/// `D_N <- D_N - upper_f lower_f / D_P` (inverted), `A x`, the residual and the normalisation.
+/// A row's entries start (`a_P`, `a_P x`) just before the first face that reads them (`bandwidth`
+/// ahead) and are complete once its chunk's faces are done (every face of row j has owner <= j),
+/// so the residual and the normalisation are taken there, in cache. The arithmetic and its order
+/// are those of a cell pass, a face pass and a cell pass.
+pub(super) fn set_up<const K: usize>(
     faces: &[[u32; 2]],
+    rows: &Rows,
     [upper, lower]: [&[f64]; 2],
     [upper32, lower32]: [&mut [f32]; 2],
     off_sum: &mut [f64],
     mut lanes: [SetUp<'_>; K],
-) -> [f64; K] {
-    let mut sums = [0.0; K];
-    for (l, sum) in lanes.iter_mut().zip(&mut sums) {
-        for i in 0..l.x.len() {
-            let a = l.diag[i];
-            (l.diag32[i], l.dilu[i], l.a_x[i]) = (a as f32, a as f32, a * l.x[i]);
-            *sum += l.x[i];
+) -> [Initial; K] {
+    let (owner_start, bandwidth) = (&rows.owner_start, rows.bandwidth);
+    let n = owner_start.len() - 1;
+    let means = lanes.each_ref().map(|l| {
+        let mut sum = 0.0;
+        for &x in l.x {
+            sum += x;
+        }
+        sum / n as f64
+    });
+    let mut initial = [Initial::default(); K];
+    let mut ready = 0;
+    for c in 0..n.div_ceil(CHUNK_ROWS) {
+        let cells = c * CHUNK_ROWS..((c + 1) * CHUNK_ROWS).min(n);
+        let own = owner_start[cells.start] as usize..owner_start[cells.end] as usize;
+        let reach = (cells.end + bandwidth).min(n);
+        if reach > ready {
+            off_sum[ready..reach].fill(0.0);
+            for l in lanes.iter_mut() {
+                for j in ready..reach {
+                    let a = l.diag[j];
+                    (l.diag32[j], l.r_diag[j], l.a_x[j]) = (a as f32, a as f32, a * l.x[j]);
+                }
+            }
+            ready = reach;
+        }
+        let coefficients = upper[own.clone()].iter().zip(&lower[own.clone()]);
+        let rounded = upper32[own.clone()]
+            .iter_mut()
+            .zip(lower32[own.clone()].iter_mut());
+        for ((&[p, n], (&u, &lo)), (u32_, lo32)) in faces[own].iter().zip(coefficients).zip(rounded)
+        {
+            let (p, n) = (p as usize, n as usize);
+            (*u32_, *lo32) = (u as f32, lo as f32);
+            off_sum[p] += u;
+            off_sum[n] += lo;
+            for l in lanes.iter_mut() {
+                l.r_diag[n] = (f64::from(l.r_diag[n]) - u * lo / f64::from(l.r_diag[p])) as f32;
+                l.a_x[p] += u * l.x[n];
+                l.a_x[n] += lo * l.x[p];
+            }
+        }
+        for ((l, &mean), out) in lanes.iter_mut().zip(&means).zip(&mut initial) {
+            for i in cells.clone() {
+                l.r_diag[i] = 1.0 / l.r_diag[i];
+                let a_xbar = (l.diag[i] + off_sum[i]) * mean;
+                let b = l.source[i];
+                out.norm += (l.a_x[i] - a_xbar).abs() + (b - a_xbar).abs();
+                round_residual(
+                    b - l.a_x[i],
+                    &mut l.r[i],
+                    &mut l.r0[i],
+                    &mut out.r_l1,
+                    &mut out.rr,
+                );
+            }
         }
     }
-    off_sum.fill(0.0);
-    let rounded = upper32.iter_mut().zip(lower32.iter_mut());
-    for ((&[p, n], (&u, &lo)), (u32_, lo32)) in
-        faces.iter().zip(upper.iter().zip(lower)).zip(rounded)
-    {
-        let (p, n) = (p as usize, n as usize);
-        (*u32_, *lo32) = (u as f32, lo as f32);
-        off_sum[p] += u;
-        off_sum[n] += lo;
-        for l in lanes.iter_mut() {
-            l.dilu[n] = (f64::from(l.dilu[n]) - u * lo / f64::from(l.dilu[p])) as f32;
-            l.a_x[p] += u * l.x[n];
-            l.a_x[n] += lo * l.x[p];
-        }
-    }
-    sums
+    initial
 }
 
 /// One equation's arrays in `w = M^-1 r`, `out = A w`.

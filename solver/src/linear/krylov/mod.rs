@@ -143,21 +143,12 @@ impl Equation {
     /// residual `r0`; returns its L1 norm and `r . r`.
     fn residual_from_product(&mut self, b: &[f64]) -> (f64, f64) {
         let (mut r_l1, mut rr) = (0.0, 0.0);
+        let v = &mut self.v;
         for i in 0..b.len() {
-            self.residual_entry(i, b[i], &mut r_l1, &mut rr);
+            let ri = b[i] - self.a_x[i];
+            dilu::round_residual(ri, &mut v.r[i], &mut v.r0[i], &mut r_l1, &mut rr);
         }
         (r_l1, rr)
-    }
-
-    /// Entry `i` of [`Self::residual_from_product`], its norms accumulated.
-    #[inline(always)]
-    fn residual_entry(&mut self, i: usize, b: f64, r_l1: &mut f64, rr: &mut f64) {
-        let ri = b - self.a_x[i];
-        *r_l1 += ri.abs();
-        let v = &mut self.v;
-        v.r[i] = ri as f32;
-        v.r0[i] = v.r[i];
-        *rr += f64::from(v.r[i]) * f64::from(v.r[i]);
     }
 }
 
@@ -294,41 +285,33 @@ impl BiCgStab {
             reached: false,
             done: false,
         });
-        // The set-up: DILU factorisation, the single-precision matrix and A x in one pass.
+        // The set-up: DILU factorisation, the single-precision matrix, A x, the residual and
+        // its normalisation in one face pass.
         let set_up = lanes.each_mut().map(|l| SetUp {
             diag: l.diag,
+            source: l.source,
             x: l.x,
             diag32: &mut l.eq.diag,
-            dilu: &mut l.eq.r_diag,
+            r_diag: &mut l.eq.r_diag,
             a_x: &mut l.eq.a_x,
+            r: &mut l.eq.v.r,
+            r0: &mut l.eq.v.r0,
         });
-        let sums = dilu::factorise_and_multiply(
+        let initial = dilu::set_up(
             faces,
+            &self.rows,
             off_diagonal,
             [&mut *upper32, &mut *lower32],
             off_sum,
             set_up,
         );
         let off32 = [upper32.as_slice(), lower32.as_slice()];
-        for (l, sum) in lanes.iter_mut().zip(sums) {
-            // Normalisation factor (OpenFOAM): sum |A x - A xbar| + |b - A xbar|, with
-            // `A xbar = xbar row sum`, and the residual, in the pass that inverts the DILU
-            // diagonal. The solver's arrays leave the 2 MiB L2 above about 15k cells, and from
-            // there on every pass saved is a sweep of them from L3 or memory saved.
-            let mean = sum / l.x.len() as f64;
-            let (mut norm, mut r_l1, mut rr) = (0.0, 0.0, 0.0);
-            for i in 0..l.x.len() {
-                l.eq.r_diag[i] = 1.0 / l.eq.r_diag[i];
-                let a_xbar = (l.diag[i] + off_sum[i]) * mean;
-                let b = l.source[i];
-                norm += (l.eq.a_x[i] - a_xbar).abs() + (b - a_xbar).abs();
-                l.eq.residual_entry(i, b, &mut r_l1, &mut rr);
-            }
-            l.norm = norm + 1e-300;
-            let initial = r_l1 / l.norm;
+        for (l, start) in lanes.iter_mut().zip(initial) {
+            l.norm = start.norm + 1e-300;
+            let initial = start.r_l1 / l.norm;
             l.report.initial_residual = initial;
             l.report.final_residual = initial;
-            l.rr = rr;
+            l.rr = start.rr;
             l.target = c.tolerance.max(c.relative_tolerance * initial);
         }
         let needs_run = |l: &Lane| {

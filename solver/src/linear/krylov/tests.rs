@@ -190,32 +190,18 @@ fn the_fused_preconditioned_product_is_the_two_sweeps_then_the_product() {
     // another order).
     let mesh = port_mesh();
     let m = convection_diffusion_matrix(&mesh);
-    let (n, ni) = (mesh.n_cells(), mesh.n_internal());
+    let n = mesh.n_cells();
     let faces = &mesh.face_cells;
     let rows = Rows::new(n, faces);
+    // Several chunks, each reaching rows beyond itself.
     assert!(
-        rows.bandwidth > 1,
-        "the mesh couples rows beyond their neighbours"
+        n > 2 * dilu::CHUNK_ROWS && rows.bandwidth > 1,
+        "{n} cells, bandwidth {}",
+        rows.bandwidth
     );
-    let (mut upper, mut lower) = (vec![0.0f32; ni], vec![0.0f32; ni]);
-    let (mut diag, mut r_diag, mut a_x) = (vec![0.0f32; n], vec![0.0f32; n], vec![0.0; n]);
     let x = vec![0.0; n];
-    let set_up = SetUp {
-        diag: &m.diag,
-        x: &x,
-        diag32: &mut diag,
-        dilu: &mut r_diag,
-        a_x: &mut a_x,
-    };
-    let mut off_sum = vec![0.0; n];
-    dilu::factorise_and_multiply(
-        faces,
-        [&m.upper, &m.lower],
-        [&mut upper, &mut lower],
-        &mut off_sum,
-        [set_up],
-    );
-    r_diag.iter_mut().for_each(|d| *d = 1.0 / *d);
+    let plain = set_up_plainly(faces, [&m.upper, &m.lower], &m.diag, &m.source, &x);
+    let (diag, r_diag, upper, lower) = (plain.diag32, plain.r_diag, plain.upper32, plain.lower32);
     let off = [upper.as_slice(), lower.as_slice()];
     let inputs: [Vec<f32>; 2] =
         std::array::from_fn(|k| (0..n).map(|i| ((i * (7 + k)) % 13) as f32 - 6.3).collect());
@@ -283,4 +269,147 @@ fn the_fused_preconditioned_product_is_the_two_sweeps_then_the_product() {
     ];
     dilu::preconditioned_product(faces, &rows, off, lanes);
     check(&fused, 2);
+}
+
+/// The set-up's outputs, computed the plain way.
+struct PlainSetUp {
+    diag32: Vec<f32>,
+    r_diag: Vec<f32>,
+    a_x: Vec<f64>,
+    r: Vec<f32>,
+    upper32: Vec<f32>,
+    lower32: Vec<f32>,
+    off_sum: Vec<f64>,
+    norm: f64,
+    r_l1: f64,
+    rr: f64,
+}
+
+/// What [`dilu::set_up`] computes, in three plain loops: a cell pass, a face pass (rounding,
+/// row sums, the DILU factor, `A x`) and a cell pass (inversion, residual, OpenFOAM's
+/// normalisation).
+fn set_up_plainly(
+    faces: &[[u32; 2]],
+    [upper, lower]: [&[f64]; 2],
+    diag: &[f64],
+    source: &[f64],
+    x: &[f64],
+) -> PlainSetUp {
+    let n = diag.len();
+    let mean = x.iter().fold(0.0, |s, v| s + v) / n as f64;
+    let mut o = PlainSetUp {
+        diag32: diag.iter().map(|&a| a as f32).collect(),
+        r_diag: diag.iter().map(|&a| a as f32).collect(),
+        a_x: diag.iter().zip(x).map(|(a, x)| a * x).collect(),
+        r: vec![0.0; n],
+        upper32: upper.iter().map(|&u| u as f32).collect(),
+        lower32: lower.iter().map(|&l| l as f32).collect(),
+        off_sum: vec![0.0; n],
+        norm: 0.0,
+        r_l1: 0.0,
+        rr: 0.0,
+    };
+    for (f, &[p, q]) in faces.iter().enumerate() {
+        let (p, q, u, lo) = (p as usize, q as usize, upper[f], lower[f]);
+        o.off_sum[p] += u;
+        o.off_sum[q] += lo;
+        o.r_diag[q] = (f64::from(o.r_diag[q]) - u * lo / f64::from(o.r_diag[p])) as f32;
+        o.a_x[p] += u * x[q];
+        o.a_x[q] += lo * x[p];
+    }
+    for i in 0..n {
+        o.r_diag[i] = 1.0 / o.r_diag[i];
+        let a_xbar = (diag[i] + o.off_sum[i]) * mean;
+        o.norm += (o.a_x[i] - a_xbar).abs() + (source[i] - a_xbar).abs();
+        let ri = source[i] - o.a_x[i];
+        o.r_l1 += ri.abs();
+        o.r[i] = ri as f32;
+        o.rr += f64::from(o.r[i]) * f64::from(o.r[i]);
+    }
+    o
+}
+
+#[test]
+fn the_one_pass_set_up_is_the_three_plain_passes_to_the_last_bit() {
+    // Two equations sharing the off-diagonals (as the momentum pair), with their own diagonals,
+    // right-hand sides and guesses, on a mesh of several chunks.
+    let mesh = port_mesh();
+    let m = convection_diffusion_matrix(&mesh);
+    let (n, ni) = (mesh.n_cells(), mesh.n_internal());
+    let faces = &mesh.face_cells;
+    let rows = Rows::new(n, faces);
+    assert!(n > 2 * dilu::CHUNK_ROWS, "{n} cells: several chunks");
+    let diag = [
+        m.diag.clone(),
+        m.diag.iter().map(|d| 1.5 * d + 0.3).collect::<Vec<_>>(),
+    ];
+    let source = [m.source.clone(), m.source.iter().map(|b| 0.7 - b).collect()];
+    let x: [Vec<f64>; 2] =
+        std::array::from_fn(|k| (0..n).map(|i| ((i * (3 + k)) % 17) as f64 * 0.1).collect());
+    let plain: Vec<PlainSetUp> = (0..2)
+        .map(|k| set_up_plainly(faces, [&m.upper, &m.lower], &diag[k], &source[k], &x[k]))
+        .collect();
+    let (mut upper32, mut lower32, mut off_sum) =
+        (vec![0.0f32; ni], vec![0.0f32; ni], vec![9.0; n]);
+    let mut outputs: [(Vec<f32>, Vec<f32>, Vec<f64>, Vec<f32>, Vec<f32>); 2] =
+        std::array::from_fn(|_| {
+            (
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+            )
+        });
+    let [(a0, a1, a2, a3, a4), (b0, b1, b2, b3, b4)] = &mut outputs;
+    let lanes = [
+        SetUp {
+            diag: &diag[0],
+            source: &source[0],
+            x: &x[0],
+            diag32: a0,
+            r_diag: a1,
+            a_x: a2,
+            r: a3,
+            r0: a4,
+        },
+        SetUp {
+            diag: &diag[1],
+            source: &source[1],
+            x: &x[1],
+            diag32: b0,
+            r_diag: b1,
+            a_x: b2,
+            r: b3,
+            r0: b4,
+        },
+    ];
+    let initial = dilu::set_up(
+        faces,
+        &rows,
+        [&m.upper, &m.lower],
+        [&mut upper32, &mut lower32],
+        &mut off_sum,
+        lanes,
+    );
+    let bits32 = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let bits64 = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let p = &plain[0];
+    assert_eq!(bits32(&upper32), bits32(&p.upper32));
+    assert_eq!(bits32(&lower32), bits32(&p.lower32));
+    assert_eq!(bits64(&off_sum), bits64(&p.off_sum));
+    for (k, ((diag32, r_diag, a_x, r, r0), (p, start))) in
+        outputs.iter().zip(plain.iter().zip(initial)).enumerate()
+    {
+        assert_eq!(bits32(diag32), bits32(&p.diag32), "lane {k}");
+        assert_eq!(bits32(r_diag), bits32(&p.r_diag), "lane {k}");
+        assert_eq!(bits64(a_x), bits64(&p.a_x), "lane {k}");
+        assert_eq!(bits32(r), bits32(&p.r), "lane {k}");
+        assert_eq!(bits32(r0), bits32(&p.r), "lane {k}");
+        assert_eq!(
+            [start.norm, start.r_l1, start.rr].map(f64::to_bits),
+            [p.norm, p.r_l1, p.rr].map(f64::to_bits),
+            "lane {k}"
+        );
+    }
 }
