@@ -361,29 +361,20 @@ fn the_one_pass_set_up_is_the_three_plain_passes_to_the_last_bit() {
                 vec![0.0; n],
             )
         });
-    let [(a0, a1, a2, a3, a4), (b0, b1, b2, b3, b4)] = &mut outputs;
-    let lanes = [
+    let mut k = 0;
+    let lanes = outputs.each_mut().map(|(diag32, r_diag, a_x, r, r0)| {
+        k += 1;
         SetUp {
-            diag: &diag[0],
-            source: &source[0],
-            x: &x[0],
-            diag32: a0,
-            r_diag: a1,
-            a_x: a2,
-            r: a3,
-            r0: a4,
-        },
-        SetUp {
-            diag: &diag[1],
-            source: &source[1],
-            x: &x[1],
-            diag32: b0,
-            r_diag: b1,
-            a_x: b2,
-            r: b3,
-            r0: b4,
-        },
-    ];
+            diag: &diag[k - 1],
+            source: &source[k - 1],
+            x: &x[k - 1],
+            diag32,
+            r_diag,
+            a_x,
+            r,
+            r0,
+        }
+    });
     let initial = dilu::set_up(
         faces,
         &rows,
