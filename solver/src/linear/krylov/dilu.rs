@@ -6,6 +6,8 @@
 //! Faces are sorted by owner with owner < neighbour, so the DILU factorisation and its forward
 //! sweep run over the faces in order and the backward sweep in reverse.
 
+use std::ops::Range;
+
 /// Each row's faces in the owner-sorted face list and how far the faces reach.
 #[derive(Debug, Clone)]
 pub(super) struct Rows {
@@ -36,6 +38,25 @@ impl Rows {
             owner_start,
             bandwidth,
         }
+    }
+
+    /// Number of rows (cells).
+    pub fn n(&self) -> usize {
+        self.owner_start.len() - 1
+    }
+
+    /// Number of chunks of [`CHUNK_ROWS`] rows the fused passes go by.
+    pub fn chunks(&self) -> usize {
+        self.n().div_ceil(CHUNK_ROWS)
+    }
+
+    /// Chunk `c`: its rows and the faces they own.
+    pub fn chunk(&self, c: usize) -> (Range<usize>, Range<usize>) {
+        let (a, b) = (c * CHUNK_ROWS, ((c + 1) * CHUNK_ROWS).min(self.n()));
+        (
+            a..b,
+            self.owner_start[a] as usize..self.owner_start[b] as usize,
+        )
     }
 }
 
@@ -90,8 +111,7 @@ pub(super) fn set_up<const K: usize>(
     off_sum: &mut [f64],
     mut lanes: [SetUp<'_>; K],
 ) -> [Initial; K] {
-    let (owner_start, bandwidth) = (&rows.owner_start, rows.bandwidth);
-    let n = owner_start.len() - 1;
+    let (n, bandwidth) = (rows.n(), rows.bandwidth);
     let means = lanes.each_ref().map(|l| {
         let mut sum = 0.0;
         for &x in l.x {
@@ -101,9 +121,8 @@ pub(super) fn set_up<const K: usize>(
     });
     let mut initial = [Initial::default(); K];
     let mut ready = 0;
-    for c in 0..n.div_ceil(CHUNK_ROWS) {
-        let cells = c * CHUNK_ROWS..((c + 1) * CHUNK_ROWS).min(n);
-        let own = owner_start[cells.start] as usize..owner_start[cells.end] as usize;
+    for c in 0..rows.chunks() {
+        let (cells, own) = rows.chunk(c);
         let reach = (cells.end + bandwidth).min(n);
         if reach > ready {
             off_sum[ready..reach].fill(0.0);
@@ -177,16 +196,10 @@ pub(super) fn preconditioned_product<const K: usize>(
     [upper, lower]: [&[f32]; 2],
     mut lanes: [PreconditionedProduct<'_>; K],
 ) {
-    let (owner_start, bandwidth) = (&rows.owner_start, rows.bandwidth);
-    let n = owner_start.len() - 1;
-    let chunks = n.div_ceil(CHUNK_ROWS);
-    let chunk = |c: usize| {
-        let (a, b) = (c * CHUNK_ROWS, ((c + 1) * CHUNK_ROWS).min(n));
-        (a..b, owner_start[a] as usize..owner_start[b] as usize)
-    };
+    let (n, bandwidth, chunks) = (rows.n(), rows.bandwidth, rows.chunks());
     let mut ready = 0;
     for c in 0..chunks {
-        let (cells, own) = chunk(c);
+        let (cells, own) = rows.chunk(c);
         let reach = (cells.end + bandwidth).min(n);
         for l in lanes.iter_mut() {
             for j in ready..reach {
@@ -202,7 +215,7 @@ pub(super) fn preconditioned_product<const K: usize>(
         }
     }
     for c in (0..chunks).rev() {
-        let (cells, own) = chunk(c);
+        let (cells, own) = rows.chunk(c);
         for (&[p, nb], &u) in faces[own.clone()].iter().zip(&upper[own.clone()]).rev() {
             let (p, nb) = (p as usize, nb as usize);
             for l in lanes.iter_mut() {
