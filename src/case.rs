@@ -82,7 +82,9 @@ struct RawGeometry {
     outlet: Option<RawEnd>,
     diameter: Option<f64>,
     length: Option<f64>,
-    wall: Option<Vec<[f64; 2]>>,
+    /// Read as lists of any length so that a point with more or fewer than two coordinates is
+    /// refused by name (a fixed `[f64; 2]` would silently drop a third value).
+    wall: Option<Vec<Vec<f64>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -188,6 +190,21 @@ pub struct Case {
     pub flow: FlowSpec,
     /// SIMPLE controls.
     pub solver: SolverSettings,
+}
+
+/// `geometry.wall` as `[z, r]` pairs: each point must hold exactly two numbers.
+fn wall_points(wall: &[Vec<f64>]) -> Result<Vec<[f64; 2]>, CaseError> {
+    wall.iter()
+        .enumerate()
+        .map(|(i, p)| match p.as_slice() {
+            &[z, r] => Ok([z, r]),
+            _ => Err(bad(
+                &format!("geometry.wall[{i}]"),
+                format!("{p:?}"),
+                "must be one [z, r] pair in m (two numbers)",
+            )),
+        })
+        .collect()
 }
 
 fn need(v: Option<f64>, key: &str, what: &str) -> Result<f64, CaseError> {
@@ -348,12 +365,13 @@ impl Case {
                 let big_d = need(g.reservoir_diameter, "geometry.reservoir_diameter", length)?;
                 let up = need(g.upstream_length, "geometry.upstream_length", length)?;
                 let down = need(g.downstream_length, "geometry.downstream_length", length)?;
-                let wall = g.wall.clone().ok_or_else(|| {
+                let wall = g.wall.as_deref().ok_or_else(|| {
                     missing(
                         "geometry.wall",
                         "a list of [z, r] points in m, z from the upstream port face",
                     )
                 })?;
+                let wall = wall_points(wall)?;
                 (
                     GeometryKind::Profile,
                     Outline::profile(big_d, up, down, &wall)?,

@@ -76,9 +76,9 @@ enum Command {
         /// Output directory: the OpenFOAM case.
         #[arg(long)]
         out: PathBuf,
-        /// simpleFoam iterations (endTime).
-        #[arg(long, default_value_t = 5000)]
-        iterations: usize,
+        /// simpleFoam iterations (endTime), at least 1.
+        #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
+        iterations: u64,
     },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
@@ -137,7 +137,7 @@ fn main() -> ExitCode {
             velocity,
             out,
             iterations,
-        } => commands::export_openfoam::run(&case, velocity, &out, iterations),
+        } => commands::export_openfoam::run(&case, velocity, &out, iterations as usize),
         Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),

@@ -145,20 +145,31 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
 }
 
 #[test]
-fn self_intersecting_profile_exits_2() {
+fn bad_profile_walls_exit_2() {
     let profile = seed("profile-example.toml");
     let start = profile.find("wall = [").unwrap();
     let end = start + profile[start..].find("\n]\n").unwrap() + 3;
-    let text = format!(
-        "{}wall = [[0.0, 0.02], [0.06, 0.01], [0.04, 0.005], [0.05, 0.03], [0.1, 0.01]]{}",
-        &profile[..start],
-        &profile[end..]
-    );
-    expect_bad_input(
-        "self-intersecting",
-        &text,
-        "geometry.wall: self-intersecting",
-    );
+    let cases = [
+        (
+            "self-intersecting",
+            "[[0.0, 0.02], [0.06, 0.01], [0.04, 0.005], [0.05, 0.03], [0.1, 0.01]]",
+            "geometry.wall: self-intersecting",
+        ),
+        (
+            "three-coordinates",
+            "[[0.0, 0.02], [0.05, 0.01, 5.0], [0.1, 0.02]]",
+            "geometry.wall[1] = [0.05, 0.01, 5.0]: must be one [z, r] pair in m (two numbers)",
+        ),
+        (
+            "one-coordinate",
+            "[[0.0, 0.02], [0.05], [0.1, 0.02]]",
+            "geometry.wall[1] = [0.05]: must be one [z, r] pair",
+        ),
+    ];
+    for (tag, wall, needle) in cases {
+        let text = format!("{}wall = {wall}{}", &profile[..start], &profile[end..]);
+        expect_bad_input(tag, &text, needle);
+    }
 }
 
 #[test]
@@ -169,6 +180,28 @@ fn unreadable_case_file_exits_2() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("CASE = /nonexistent/case.toml"));
+}
+
+#[test]
+fn export_openfoam_refuses_zero_iterations() {
+    // endTime 0 would give an OpenFOAM case that runs no iteration at all.
+    let out = scratch("export0").join("out");
+    let o = Command::new(BIN)
+        .args([
+            "export-openfoam",
+            "cases/seed-sudden.toml",
+            "--iterations",
+            "0",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--iterations") && err.contains("0"), "{err}");
+    assert!(!out.exists(), "output written for bad input");
 }
 
 #[test]
