@@ -1,4 +1,6 @@
-//! The hydraulic absorber's geometry against the hand calculation of PHYSICS.md:
+//! The hydraulic absorber's geometry against the hand calculation in the team's design notes
+//! (`../shared/design/PHYSICS.md` beside the checkout, "A seed-consistent default geometry"; the
+//! port volume is the seed's table F.2):
 //! D = 0.160 m, d = 0.022 m, L = 0.205 m, rho = 1000 kg/m^3 gives q = (160/22)^2 = 52.89,
 //! m_B = 1000 pi 0.011^2 0.205 = 0.0779 kg, m_eff = m_B q (q - 1) = 214 kg and, at k = 3.4 MN/m,
 //! f_a = sqrt(3.4e6 / 214) / 2 pi = 20.1 Hz.

@@ -124,6 +124,9 @@ impl Default for SolverSettings {
             // instructions to the answer fall 10 % (callgrind); simpleFoam with the same factor
             // settles as before (194 against 191 iterations).
             relax_u: 0.8,
+            // Read only with coupling = SIMPLE (SIMPLEC corrects p unrelaxed, see
+            // `effective_relax_p`): the customary SIMPLE pairing of OpenFOAM cases (p 0.3 with
+            // U 0.7).
             relax_p: 0.3,
             // Measured on both seed ports at all seven velocities (one core): 0.7 throughout
             // took 440-460 (sudden) and 640-960 (conical) iterations; 0.5 ramped to 0.9 over 100
@@ -142,6 +145,8 @@ impl Default for SolverSettings {
             pressure_tolerance: 0.1,
             convection: ConvectionScheme::VanLeer,
             turbulence_convection: ConvectionScheme::Upwind,
+            // Normalised residuals start at O(1-10) (the first continuity residual) and fall from
+            // there in a converging solve; 1e8 is far above any of them and far below overflow.
             divergence_limit: 1e8,
             plateau_tolerance: 1e-4,
             integral_tolerance: 1e-3,

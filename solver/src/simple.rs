@@ -361,6 +361,9 @@ impl SimpleSolver {
         let rau_c: Vec<f64> = match s.coupling {
             PressureCoupling::Simple => rau.clone(),
             PressureCoupling::Simplec => {
+                // SIMPLEC's d^c = V / (a_P - sum |a_nb|) (Van Doormaal & Raithby 1984). After
+                // relaxation a_P - sum |a_nb| >= a_P (1 - alpha_u) > 0 in a diagonally dominant
+                // row; the clamp is only a guard (d^c at most 1000 d) for rows where it is not.
                 let off = self.momentum_matrix.sum_abs_off_diagonal(mesh);
                 (0..g.n_cells())
                     .map(|i| g.cell_volume[i] / (a_p[i] - off[i]).max(1e-3 * a_p[i]))

@@ -25,6 +25,8 @@ pub struct WallFunction {
 
 impl Default for WallFunction {
     fn default() -> Self {
+        // OpenFOAM's wall-function defaults (kappa 0.41, E 9.8); Launder & Spalding (1974) give
+        // 0.4187 and 9.793, which put u+ 2.1 % lower at y+ 30-100.
         WallFunction {
             kappa: 0.41,
             e: 9.8,
