@@ -196,7 +196,14 @@ impl Outline {
             ));
         }
         for (i, p) in wall.iter().enumerate() {
-            if !(p[0].is_finite() && p[1].is_finite()) || p[1] <= 0.0 || p[1] > big_d / 2.0 {
+            if !p[0].is_finite() {
+                return Err(GeometryError::range(
+                    &format!("geometry.wall[{i}]"),
+                    format!("[{}, {}]", p[0], p[1]),
+                    "z must be a finite axial position in m",
+                ));
+            }
+            if !p[1].is_finite() || p[1] <= 0.0 || p[1] > big_d / 2.0 {
                 return Err(GeometryError::range(
                     &format!("geometry.wall[{i}]"),
                     format!("[{}, {}]", p[0], p[1]),
@@ -216,6 +223,11 @@ impl Outline {
         }
         let port_len = wall[wall.len() - 1][0];
         positive("geometry.wall (port length, last z)", port_len)?;
+        // Checked in the user's coordinates first, so that a message quotes the points and the
+        // segment numbers (segment i runs from wall[i] to wall[i + 1]; a repeated point is dropped
+        // first, as in the closed outline) as the case file has them; the closed outline is
+        // checked again below.
+        check_polyline(&drop_repeats(wall.to_vec()), "geometry.wall")?;
         let shifted: Vec<[f64; 2]> = wall.iter().map(|p| [p[0] + up, p[1]]).collect();
         Self::with_reservoirs(big_d / 2.0, up, down, shifted, "geometry.wall")
     }
@@ -457,7 +469,42 @@ mod tests {
             [0.1, 0.01],
         ];
         let e = Outline::profile(0.16, 0.003, 0.003, &wall).unwrap_err();
-        assert!(e.to_string().contains("self-intersecting"), "{e}");
+        // Segment 0 (wall[0] -> wall[1]) passes r = 0.0133 m at z = 0.04 m and 0.0117 m at
+        // z = 0.05 m; segment 2 runs from r = 0.005 to 0.03 m between them, so they cross. The
+        // points are quoted in the case file's coordinates (not shifted by the upstream gap).
+        assert!(
+            e.to_string().contains(
+                "self-intersecting: segment 0 ([0.0, 0.02] -> [0.06, 0.01]) crosses segment 2 \
+                 ([0.04, 0.005] -> [0.05, 0.03])"
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_repeated_profile_point_is_dropped_not_refused() {
+        let wall = [[0.0, 0.02], [0.05, 0.01], [0.05, 0.01], [0.1, 0.02]];
+        let o = Outline::profile(0.16, 0.003, 0.003, &wall).unwrap();
+        let once = Outline::profile(0.16, 0.003, 0.003, &[wall[0], wall[1], wall[3]]).unwrap();
+        assert_eq!(o.top, once.top);
+    }
+
+    #[test]
+    fn profile_errors_quote_the_case_files_points() {
+        let backwards = [[0.0, 0.02], [0.06, 0.01], [0.05, 0.01]];
+        let e = Outline::profile(0.16, 0.003, 0.003, &backwards).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("runs backwards in z at segment 1 ([0.06, 0.01] -> [0.05, 0.01])"),
+            "{e}"
+        );
+        let nan_z = [[0.0, 0.02], [f64::NAN, 0.01], [0.1, 0.02]];
+        let e = Outline::profile(0.16, 0.003, 0.003, &nan_z).unwrap_err();
+        assert!(
+            e.to_string().contains("geometry.wall[1] = [NaN, 0.01]")
+                && e.to_string().contains("z must be a finite"),
+            "{e}"
+        );
     }
 
     #[test]
