@@ -34,6 +34,49 @@ fn missing(key: &str, allowed: &str) -> CaseError {
     bad(key, "(missing)", allowed)
 }
 
+/// `value` up to a `#` comment outside any string.
+fn without_comment(value: &str) -> &str {
+    let mut quote = None;
+    for (i, c) in value.char_indices() {
+        match (quote, c) {
+            (None, '"' | '\'') => quote = Some(c),
+            (Some(q), _) if c == q => quote = None,
+            (None, '#') => return &value[..i],
+            _ => {}
+        }
+    }
+    value
+}
+
+/// A TOML or schema error of `text` as one message naming the dotted key, the value as written
+/// and what the parser wanted, with its line and column (toml's own message is a multi-line
+/// caret drawing). `file_key` names the file when the error is not at a `key = value` line.
+pub(crate) fn toml_error(file_key: &str, text: &str, e: &toml::de::Error) -> CaseError {
+    let message = e.message().trim().replace('\n', " ");
+    let Some(at) = e.span().map(|s| s.start.min(text.len())) else {
+        return bad(file_key, "(not valid TOML)", &message);
+    };
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line_no = text[..line_start].matches('\n').count() + 1;
+    let column = text[line_start..at].chars().count() + 1;
+    let line = text[line_start..].lines().next().unwrap_or("").trim();
+    let where_ = format!("{message} (line {line_no}, column {column})");
+    match line.split_once('=') {
+        Some((key, value)) if !line.starts_with('[') => {
+            // The table the line belongs to: the last `[header]` above it.
+            let table = text[..line_start]
+                .lines()
+                .map(str::trim)
+                .rfind(|l| l.starts_with('['))
+                .map(|h| h.trim_matches(|c| c == '[' || c == ']').trim());
+            let key = key.trim().trim_matches('"');
+            let dotted = table.map_or(key.to_string(), |t| format!("{t}.{key}"));
+            bad(&dotted, without_comment(value).trim(), &where_)
+        }
+        _ => bad(file_key, format!("line {line_no}: {line}"), &where_),
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCase {
@@ -253,11 +296,7 @@ fn port_end(key: &str, raw: Option<RawEnd>, reservoir_d: f64) -> Result<PortEnd,
 impl Case {
     /// Parses and validates a case from TOML text.
     pub fn from_toml(text: &str) -> Result<Case, anyhow::Error> {
-        let raw: RawCase = toml::from_str(text).map_err(|e| CaseError {
-            key: "case file".to_string(),
-            value: "(unreadable)".to_string(),
-            allowed: e.to_string().trim().replace('\n', " "),
-        })?;
+        let raw: RawCase = toml::from_str(text).map_err(|e| toml_error("case file", text, &e))?;
         Case::from_raw(raw)
     }
 

@@ -55,10 +55,12 @@ pub struct FrfCase {
     pub overlay_damping_n_s_m: Vec<f64>,
 }
 
-fn unreadable(key: &str, e: impl std::fmt::Display) -> CaseError {
+/// A part of the model file that does not match its schema. The TOML itself parsed, but toml
+/// keeps no position for a section taken out of the table, so the message names the section.
+fn invalid_section(key: &str, e: impl std::fmt::Display) -> CaseError {
     CaseError {
         key: key.to_string(),
-        value: "(unreadable)".to_string(),
+        value: "(invalid)".to_string(),
         allowed: e.to_string().trim().replace('\n', " "),
     }
 }
@@ -77,20 +79,20 @@ impl FrfCase {
     /// Parses a model file from text; `dir` resolves relative spring table paths.
     pub fn from_toml(text: &str, dir: &Path) -> anyhow::Result<FrfCase> {
         let mut value: toml::Table =
-            toml::from_str(text).map_err(|e| unreadable("model file", e))?;
+            toml::from_str(text).map_err(|e| crate::case::toml_error("model file", text, &e))?;
         let take = |v: &mut toml::Table, k: &str| v.remove(k);
         let hydraulic: Option<HydraulicPort> = take(&mut value, "hydraulic")
-            .map(|v| v.try_into().map_err(|e| unreadable("hydraulic", e)))
+            .map(|v| v.try_into().map_err(|e| invalid_section("[hydraulic]", e)))
             .transpose()?;
         let spring: Option<SpringSection> = take(&mut value, "spring")
-            .map(|v| v.try_into().map_err(|e| unreadable("spring", e)))
+            .map(|v| v.try_into().map_err(|e| invalid_section("[spring]", e)))
             .transpose()?;
         let damping: DampingSection = take(&mut value, "damping")
-            .map(|v| v.try_into().map_err(|e| unreadable("damping", e)))
+            .map(|v| v.try_into().map_err(|e| invalid_section("[damping]", e)))
             .transpose()?
             .unwrap_or_default();
         let plot: PlotSection = take(&mut value, "plot")
-            .map(|v| v.try_into().map_err(|e| unreadable("plot", e)))
+            .map(|v| v.try_into().map_err(|e| invalid_section("[plot]", e)))
             .transpose()?
             .unwrap_or_default();
         // With [hydraulic], [model.absorber] may be left out: it is the lever the port implies.
@@ -107,7 +109,7 @@ impl FrfCase {
         }
         let model: ModelFile = toml::Value::Table(value)
             .try_into()
-            .map_err(|e| unreadable("model file", e))?;
+            .map_err(|e| invalid_section("model file", e))?;
         model.validate()?;
         if let Some(h) = &hydraulic {
             h.validate()?;

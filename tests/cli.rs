@@ -106,7 +106,17 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         (
             "unknown-key",
             sudden.replace("[flow]", "[flow]\nvelocty = 1.0"),
-            "unknown field `velocty`",
+            "flow.velocty = 1.0: unknown field `velocty`",
+        ),
+        (
+            "wrong-type",
+            sudden.replace("port_length = 0.205", "port_length = \"long\""),
+            "geometry.port_length = \"long\": invalid type: string \"long\", expected f64 (line 14, column 15)",
+        ),
+        (
+            "not-toml",
+            sudden.replace("[geometry]", "[geometry"),
+            "case file = line 10: [geometry: invalid table header",
         ),
         (
             "zero-velocity",
