@@ -74,6 +74,10 @@ impl FvMesh {
                 delta.push(d);
             }
         }
+        // A face is orthogonal when |T_f| is round-off. The cut lies far above the round-off of
+        // exact rectangles (vertex-relative centroids; the test below checks a fine seed port),
+        // and misjudging a face only costs time: a face kept in the list gets the explicit
+        // correction with its tiny T_f, a face left out loses a correction of that size.
         let non_orthogonal_faces = (0..ni)
             .filter(|&f| {
                 non_orthogonal[f][Z].hypot(non_orthogonal[f][R]) > 1e-9 * mesh.face_area[f]

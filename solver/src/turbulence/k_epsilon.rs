@@ -69,6 +69,8 @@ pub struct KEpsilon {
     pub walls: Vec<WallFace>,
     /// Wall-function values per entry of `walls`, from the last correction.
     pub wall_values: Vec<WallValues>,
+    /// Lower bounds on k and epsilon: ten decades below the initial values, only to keep both
+    /// positive (mu_t = rho C_mu k^2 / epsilon) where a bounded solve would round them to zero.
     floors: [f64; 2],
     solver: BiCgStab,
     matrix: FvMatrix,
