@@ -34,16 +34,22 @@ fn missing(key: &str, allowed: &str) -> CaseError {
     bad(key, "(missing)", allowed)
 }
 
-/// `value` up to a `#` comment outside any string.
+/// `value` up to a `#` comment outside any string (a `\"` inside a basic string does not end it).
 fn without_comment(value: &str) -> &str {
     let mut quote = None;
+    let mut escaped = false;
     for (i, c) in value.char_indices() {
         match (quote, c) {
+            (Some('"'), '\\') if !escaped => {
+                escaped = true;
+                continue;
+            }
             (None, '"' | '\'') => quote = Some(c),
-            (Some(q), _) if c == q => quote = None,
+            (Some(q), _) if c == q && !escaped => quote = None,
             (None, '#') => return &value[..i],
             _ => {}
         }
+        escaped = false;
     }
     value
 }
@@ -620,4 +626,18 @@ fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comments_are_cut_outside_strings_only() {
+        assert_eq!(without_comment(" 0.205   # m, port length"), " 0.205   ");
+        assert_eq!(without_comment(r#" "a # b" # c"#), r#" "a # b" "#);
+        assert_eq!(without_comment(r#" "a \" # b" # c"#), r#" "a \" # b" "#);
+        assert_eq!(without_comment(" 'a # b' # c"), " 'a # b' ");
+        assert_eq!(without_comment(" [1, 2]"), " [1, 2]");
+    }
 }
