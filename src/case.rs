@@ -22,7 +22,7 @@ pub struct CaseError {
     pub allowed: String,
 }
 
-fn bad(key: &str, value: impl std::fmt::Display, allowed: &str) -> CaseError {
+pub(crate) fn bad(key: &str, value: impl std::fmt::Display, allowed: &str) -> CaseError {
     CaseError {
         key: key.to_string(),
         value: value.to_string(),

@@ -58,11 +58,7 @@ pub struct FrfCase {
 /// A part of the model file that does not match its schema. The TOML itself parsed, but toml
 /// keeps no position for a section taken out of the table, so the message names the section.
 fn invalid_section(key: &str, e: impl std::fmt::Display) -> CaseError {
-    CaseError {
-        key: key.to_string(),
-        value: "(invalid)".to_string(),
-        allowed: e.to_string().trim().replace('\n', " "),
-    }
+    crate::case::bad(key, "(invalid)", &e.to_string().trim().replace('\n', " "))
 }
 
 impl FrfCase {

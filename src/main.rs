@@ -77,8 +77,9 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
         /// simpleFoam iterations (endTime), at least 1.
-        #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
-        iterations: u64,
+        #[arg(long, default_value_t = 5000,
+              value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+        iterations: usize,
     },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
@@ -137,7 +138,7 @@ fn main() -> ExitCode {
             velocity,
             out,
             iterations,
-        } => commands::export_openfoam::run(&case, velocity, &out, iterations as usize),
+        } => commands::export_openfoam::run(&case, velocity, &out, iterations),
         Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),

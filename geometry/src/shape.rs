@@ -196,22 +196,21 @@ impl Outline {
             ));
         }
         for (i, p) in wall.iter().enumerate() {
-            if !p[0].is_finite() {
-                return Err(GeometryError::range(
+            let reject = |allowed: &str| {
+                GeometryError::range(
                     &format!("geometry.wall[{i}]"),
                     format!("[{}, {}]", p[0], p[1]),
-                    "z must be a finite axial position in m",
-                ));
+                    allowed,
+                )
+            };
+            if !p[0].is_finite() {
+                return Err(reject("z must be a finite axial position in m"));
             }
             if !p[1].is_finite() || p[1] <= 0.0 || p[1] > big_d / 2.0 {
-                return Err(GeometryError::range(
-                    &format!("geometry.wall[{i}]"),
-                    format!("[{}, {}]", p[0], p[1]),
-                    &format!(
-                        "r must lie in (0, reservoir_diameter/2 = {}] m",
-                        big_d / 2.0
-                    ),
-                ));
+                return Err(reject(&format!(
+                    "r must lie in (0, reservoir_diameter/2 = {}] m",
+                    big_d / 2.0
+                )));
             }
         }
         if wall[0][0] != 0.0 {
