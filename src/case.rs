@@ -143,19 +143,34 @@ struct RawFlow {
     velocity: Option<f64>,
     velocities: Option<Vec<f64>>,
     sleeve: Option<String>,
-    outlet_boundary: Option<String>,
+    ends: Option<String>,
+    /// The key `ends` replaced; read only to say so.
+    outlet_boundary: Option<toml::Value>,
     inlet_profile: Option<String>,
     turbulence_intensity: Option<f64>,
     turbulence_length_scale: Option<f64>,
 }
 
-/// The outlet plane's condition.
+/// What closes the domain at its two end planes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OutletKind {
-    /// Fixed static pressure (0 Pa gauge).
-    Pressure,
-    /// Uniform outflow velocity (the closed reservoir's end plug); pressure referenced at one cell.
-    Piston,
+pub enum EndsKind {
+    /// The device's closed reservoirs: both end planes are the end plugs, walls moving with the
+    /// sleeve through which the fluid passes at the uniform velocity U (the source study's ends);
+    /// the pressure level is referenced in one cell. The default of `port` and `profile`.
+    Closed,
+    /// An open system: a velocity inlet upstream and a fixed static pressure (0 Pa gauge)
+    /// downstream, through which the flow leaves freely. The default of `pipe`.
+    Open,
+}
+
+impl EndsKind {
+    /// The case-file name of the ends.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndsKind::Closed => "closed",
+            EndsKind::Open => "open",
+        }
+    }
 }
 
 /// The inlet plane's velocity distribution.
@@ -208,8 +223,8 @@ pub struct FlowSpec {
     pub velocities: Vec<f64>,
     /// True when the sleeve moves with the bulk velocity (port frame).
     pub sleeve_moving: bool,
-    /// Outlet condition.
-    pub outlet: OutletKind,
+    /// What closes the two end planes.
+    pub ends: EndsKind,
     /// Inlet velocity distribution.
     pub inlet: InletKind,
     /// Inlet turbulence intensity `u'/U` (fraction), for k-epsilon.
@@ -511,17 +526,29 @@ fn flow_spec(
             ))
         }
     };
-    let outlet = match f.outlet_boundary.as_deref().unwrap_or("pressure") {
-        "pressure" => OutletKind::Pressure,
-        "piston" => OutletKind::Piston,
-        other => {
-            return Err(bad(
-                "flow.outlet_boundary",
-                format!("{other:?}"),
-                "must be \"pressure\" or \"piston\"",
-            ))
-        }
+    if let Some(v) = &f.outlet_boundary {
+        return Err(bad(
+            "flow.outlet_boundary",
+            v,
+            "is no longer a key: use flow.ends = \"closed\" (end plugs at both ends, the \
+             device's closed reservoirs) or \"open\" (velocity inlet, pressure outlet)",
+        ));
+    }
+    let default_ends = match kind {
+        GeometryKind::Pipe => "open",
+        GeometryKind::Port | GeometryKind::Profile => "closed",
     };
+    let ends =
+        match f.ends.as_deref().unwrap_or(default_ends) {
+            "closed" => EndsKind::Closed,
+            "open" => EndsKind::Open,
+            other => return Err(bad(
+                "flow.ends",
+                format!("{other:?}"),
+                "must be \"closed\" (end plugs moving with the sleeve at both ends) or \"open\" \
+                 (velocity inlet, fixed-pressure outlet)",
+            )),
+        };
     let inlet = match f.inlet_profile.as_deref().unwrap_or("uniform") {
         "uniform" => InletKind::Uniform,
         "parabolic" if kind == GeometryKind::Pipe => InletKind::Parabolic,
@@ -533,6 +560,13 @@ fn flow_spec(
             ))
         }
     };
+    if inlet == InletKind::Parabolic && ends == EndsKind::Closed {
+        return Err(bad(
+            "flow.inlet_profile",
+            "\"parabolic\"",
+            "needs flow.ends = \"open\": an end plug passes the fluid at a uniform velocity",
+        ));
+    }
     let turbulence_intensity = f.turbulence_intensity.unwrap_or(0.05);
     if !(turbulence_intensity.is_finite()
         && turbulence_intensity > 0.0
@@ -559,7 +593,7 @@ fn flow_spec(
         velocity,
         velocities,
         sleeve_moving,
-        outlet,
+        ends,
         inlet,
     })
 }

@@ -2,12 +2,12 @@
 //! SIMPLE -> integrals. Reverse flow (negative velocity) is solved on the mirrored domain and its
 //! results are mapped back, so every reported quantity keeps the sign of the case's +z axis.
 
-use crate::case::{Case, InletKind, Model, OutletKind};
+use crate::case::{Case, EndsKind, InletKind, Model};
 use anyhow::Context;
 use geometry::{quality, Mesh, PatchKind, R, Z};
 use serde::Serialize;
 use solver::boundary::{
-    Axis, InletProfile, PatchCondition, PistonOutlet, PressureOutlet, VelocityInlet, Wall,
+    Axis, EndPlug, InletProfile, PatchCondition, PressureOutlet, VelocityInlet, Wall,
 };
 use solver::fvmesh::FvMesh;
 use solver::report;
@@ -23,6 +23,9 @@ pub struct Summary {
     pub name: String,
     /// Turbulence model name.
     pub model: String,
+    /// What closes the end planes: "closed" (the reservoirs' end plugs) or "open" (velocity
+    /// inlet, pressure outlet).
+    pub ends: String,
     /// Number of cells.
     pub cells: usize,
     /// Structured blocks of the mesh.
@@ -102,8 +105,11 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
     mesh.patches
         .iter()
         .map(|p| -> Box<dyn PatchCondition> {
-            match p.kind {
-                PatchKind::Inlet => Box::new(VelocityInlet {
+            match (p.kind, case.flow.ends) {
+                (PatchKind::Inlet | PatchKind::Outlet, EndsKind::Closed) => {
+                    Box::new(EndPlug { velocity_m_s: u })
+                }
+                (PatchKind::Inlet, EndsKind::Open) => Box::new(VelocityInlet {
                     mean_m_s: u,
                     profile: match case.flow.inlet {
                         InletKind::Uniform => InletProfile::Uniform,
@@ -113,17 +119,16 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
                     },
                     turbulence,
                 }),
-                PatchKind::Outlet => match case.flow.outlet {
-                    OutletKind::Pressure => Box::new(PressureOutlet { pressure_pa: 0.0 }),
-                    OutletKind::Piston => Box::new(PistonOutlet { velocity_m_s: u }),
-                },
-                PatchKind::Sleeve => Box::new(Wall {
+                (PatchKind::Outlet, EndsKind::Open) => {
+                    Box::new(PressureOutlet { pressure_pa: 0.0 })
+                }
+                (PatchKind::Sleeve, _) => Box::new(Wall {
                     velocity_m_s: [if case.flow.sleeve_moving { u } else { 0.0 }, 0.0],
                 }),
-                PatchKind::PortWall => Box::new(Wall {
+                (PatchKind::PortWall, _) => Box::new(Wall {
                     velocity_m_s: [0.0, 0.0],
                 }),
-                PatchKind::Axis => Box::new(Axis),
+                (PatchKind::Axis, _) => Box::new(Axis),
             }
         })
         .collect()
@@ -289,6 +294,7 @@ fn summarise(
     let summary = Summary {
         name: case.name.clone(),
         model: case.flow.model.name().to_string(),
+        ends: case.flow.ends.name().to_string(),
         cells: mesh.n_cells(),
         blocks: mesh.mesh.blocks,
         max_non_orthogonality_deg: q.max_non_orthogonality_deg,

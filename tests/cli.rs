@@ -129,6 +129,23 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
             "flow.model = \"spalart\"",
         ),
         (
+            "ends",
+            sudden.replace("ends = \"closed\"", "ends = \"shut\""),
+            "flow.ends = \"shut\": must be \"closed\"",
+        ),
+        (
+            "outlet-boundary",
+            sudden.replace("ends = \"closed\"", "outlet_boundary = \"piston\""),
+            "flow.outlet_boundary = \"piston\": is no longer a key: use flow.ends",
+        ),
+        (
+            "parabolic-plugs",
+            seed("pipe-laminar.toml")
+                .replace("inlet_profile = \"uniform\"", "inlet_profile = \"parabolic\"")
+                .replace("ends = \"open\"", "ends = \"closed\""),
+            "flow.inlet_profile = \"parabolic\": needs flow.ends = \"open\"",
+        ),
+        (
             "relax",
             format!("{sudden}\n[solver]\nrelax_u = 1.5\n"),
             "solver.relax_u = 1.5: must lie in (0, 1]",

@@ -201,13 +201,16 @@ fn bad_sweep_input_exits_2() {
 
 #[test]
 fn a_diverged_point_is_reported_and_the_others_are_still_written() {
-    // Steady laminar flow at Re_port 5.8e5 has no converged state: that point diverges.
+    // Steady laminar flow at Re_port 5.8e5 has no converged state: with the open outlet, whose
+    // backflow feeds the instability, that point diverges (with the closed ends it wanders
+    // unconverged instead).
     let text = seed()
         .replace(
             "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
             "velocities = [0.0002, 0.5]",
         )
         .replace("model = \"k-epsilon\"", "model = \"laminar\"")
+        .replace("ends = \"closed\"", "ends = \"open\"")
         + "\n[mesh]\nradial_cells = 8\n[solver]\nmax_iterations = 300\n";
     let (code, _stdout, stderr, out) = run("diverged", &text);
     assert_eq!(code, 3, "{stderr}");

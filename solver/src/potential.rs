@@ -8,7 +8,7 @@
 //! laplacian(Phi) = div(phi_b),   phi = -rho grad(Phi) . S,   u = -grad(Phi)
 //! ```
 //!
-//! with `phi_b` the fixed boundary fluxes (inlet, walls, a piston outlet) and `Phi = 0` where the
+//! with `phi_b` the fixed boundary fluxes (inlet, walls, end plugs) and `Phi = 0` where the
 //! pressure is fixed. It is the pressure-correction equation with `D = 1`, so it reuses that
 //! matrix, its linear solver (solved to full accuracy: the start is then the same whichever solver
 //! runs) and its flux correction.

@@ -124,10 +124,7 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
                 n.force_transmissibility,
                 n.spring_loss_n_m,
                 n.damper_loss_n_m,
-                match n.floor {
-                    dynamics::sweep::NotchFloor::Spring => "the spring's loss factor",
-                    dynamics::sweep::NotchFloor::Damper => "the port",
-                }
+                floor_text(n)
             )),
             None => r.push_str(&format!(
                 "| {} | {:.4e} | {:.4e} | {fa} | no notch found | | | | |\n",
@@ -137,9 +134,38 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
     }
     r.push('\n');
     for p in ports {
+        r.push_str(&format!(
+            "- {} port: damping table of the {} ends ({}), {} model, {} cells.\n",
+            p.name,
+            p.table.ends,
+            match p.table.ends.as_str() {
+                "closed" => "the closed reservoirs' end plugs, as in the device and the study",
+                _ => "velocity inlet and fixed-pressure outlet: an open system",
+            },
+            p.table.model,
+            p.table.cells
+        ));
+    }
+    for p in ports {
         for w in p.summary.warnings.iter().chain(&p.summary.failures) {
             r.push_str(&format!("- {} port: {w}\n", p.name));
         }
     }
     r
+}
+
+/// Which loss sets the notch floor, and by what factor it exceeds the other.
+fn floor_text(n: &dynamics::sweep::Notch) -> String {
+    let (spring, port) = (n.spring_loss_n_m, n.damper_loss_n_m);
+    match n.floor {
+        dynamics::sweep::NotchFloor::Spring => {
+            format!(
+                "the spring's loss factor ({:.1}x the port's)",
+                spring / port
+            )
+        }
+        dynamics::sweep::NotchFloor::Damper => {
+            format!("the port ({:.1}x the spring's)", port / spring)
+        }
+    }
 }

@@ -199,6 +199,17 @@ pub fn run(case_path: &Path, out: &Path, quiet: bool) -> anyhow::Result<()> {
 /// Prints the table and flags unconverged points and y+ outside 30-100.
 pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &Path) {
     println!(
+        "{}: {}, {} ends ({}), {} cells",
+        json.name,
+        json.model,
+        json.ends,
+        match case.flow.ends {
+            crate::case::EndsKind::Closed => "end plugs moving with the sleeve",
+            crate::case::EndsKind::Open => "velocity inlet, pressure outlet",
+        },
+        json.cells
+    );
+    println!(
         "{:>12} {:>12} {:>12} {:>12} {:>11} {:>12} {:>9}",
         "v [m/s]", "dp_in [Pa]", "dp_out [Pa]", "dp_tot [Pa]", "F_z [N]", "c [N s/m]", "converged"
     );

@@ -8,7 +8,7 @@
 //! the triangle) `[p0_front, p0_back, p1_back, p1_front]`, whose right-hand normal points out of
 //! the owner as the 2-D normal does; internal faces keep portdamp's upper-triangular order.
 
-use crate::case::{Case, Model, OutletKind};
+use crate::case::{Case, EndsKind, Model};
 use crate::output::write_atomic;
 use geometry::{Mesh, PatchKind, R, Z};
 use std::fmt::Write as _;
@@ -41,8 +41,9 @@ pub struct PolyMesh {
     pub cells: usize,
 }
 
-/// Sweeps `mesh` into a wedge.
-pub fn wedge(mesh: &Mesh) -> PolyMesh {
+/// Sweeps `mesh` into a wedge; with `plugs` the inlet and outlet patches are walls (the closed
+/// reservoirs' end plugs, which take the wall functions), otherwise plain patches.
+pub fn wedge(mesh: &Mesh, plugs: bool) -> PolyMesh {
     let half = (WEDGE_DEG / 2.0).to_radians();
     let mut points = Vec::new();
     let mut front = Vec::with_capacity(mesh.points.len());
@@ -86,6 +87,7 @@ pub fn wedge(mesh: &Mesh) -> PolyMesh {
         }
         let kind = match p.kind {
             PatchKind::Sleeve | PatchKind::PortWall => "wall",
+            PatchKind::Inlet | PatchKind::Outlet if plugs => "wall",
             _ => "patch",
         };
         patches.push((p.kind.name().to_string(), kind, start, faces.len() - start));
@@ -182,7 +184,8 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
         case.outline.clone()
     };
     let mesh = Mesh::build(&outline, &case.mesh)?;
-    let poly = wedge(&mesh);
+    let plugs = case.flow.ends == EndsKind::Closed;
+    let poly = wedge(&mesh, plugs);
     write_poly_mesh(dir, &poly)?;
     let u = v.abs();
     let rho = case.fluid.density_kg_m3;
@@ -190,7 +193,6 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
     let turbulent = case.flow.model == Model::KEpsilon;
     let [k_in, eps_in] = crate::pipeline::inlet_turbulence_of(case, u);
     let sleeve_u = if case.flow.sleeve_moving { u } else { 0.0 };
-    let piston = case.flow.outlet == OutletKind::Piston;
     let field =
         |name: &str, class: &str, dims: &str, internal: &str, bcs: &[(&str, String)]| -> String {
             let mut b = format!(
@@ -208,16 +210,12 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
     let zero_grad = "        type            zeroGradient;\n".to_string();
     let wedge_bc = "        type            wedge;\n".to_string();
     let vec_u = |w: f64| format!("(0 0 {w})");
-    let outlet_u = if piston {
+    let outlet_u = if plugs {
         fixed(&vec_u(u))
     } else {
         format!("        type            inletOutlet;\n        inletValue      uniform (0 0 0);\n        value           uniform {};\n", vec_u(u))
     };
-    let outlet_p = if piston {
-        zero_grad.clone()
-    } else {
-        fixed("0")
-    };
+    let outlet_p = if plugs { zero_grad.clone() } else { fixed("0") };
     let u_file = field(
         "U",
         "volVectorField",
@@ -265,8 +263,8 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
                 dims,
                 &format!("{value:e}"),
                 &[
-                    ("inlet", fixed(&format!("{value:e}"))),
-                    ("outlet", if piston { zero_grad.clone() } else { outlet_turb(value) }),
+                    ("inlet", if plugs { wall.clone() } else { fixed(&format!("{value:e}")) }),
+                    ("outlet", if plugs { wall.clone() } else { outlet_turb(value) }),
                     ("sleeve", wall.clone()),
                     ("port_wall", wall),
                     ("axis", zero_grad.clone()),
@@ -287,8 +285,8 @@ pub fn export(case: &Case, v: f64, dir: &Path, max_iterations: usize) -> anyhow:
             "[0 2 -1 0 0 0 0]",
             "0",
             &[
-                ("inlet", calc.clone()),
-                ("outlet", calc.clone()),
+                ("inlet", if plugs { nutw.clone() } else { calc.clone() }),
+                ("outlet", if plugs { nutw.clone() } else { calc.clone() }),
                 ("sleeve", nutw.clone()),
                 ("port_wall", nutw),
                 ("axis", calc),
@@ -354,7 +352,7 @@ functions\n{{\n\
         &sys.join("fvSchemes"),
         foam_file("dictionary", "system", "fvSchemes", &schemes).as_bytes(),
     )?;
-    let reference = if piston {
+    let reference = if plugs {
         "    pRefCell        0;\n    pRefValue       0;\n"
     } else {
         ""
@@ -407,7 +405,7 @@ mod tests {
             },
         )
         .unwrap();
-        let w = wedge(&mesh);
+        let w = wedge(&mesh, true);
         let n = w.cells;
         let mut closure = vec![[0.0f64; 3]; n];
         let mut volume = vec![0.0f64; n];

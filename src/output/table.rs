@@ -36,6 +36,8 @@ pub struct DampingJson {
     pub name: String,
     /// Turbulence model.
     pub model: String,
+    /// The end planes' model: "closed" (end plugs) or "open" (pressure outlet).
+    pub ends: String,
     /// Cells of the mesh.
     pub cells: usize,
     /// Force-law fit `F(v) = c_lin v + c_quad v|v|` over the converged rows, N s/m.
@@ -96,6 +98,7 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
     Ok(DampingJson {
         name: first.name.clone(),
         model: first.model.clone(),
+        ends: first.ends.clone(),
         cells: first.cells,
         c_lin_n_s_m: fit.map_or(0.0, |f| f.law.linear_n_s_m),
         c_quad_n_s2_m2: fit.map_or(0.0, |f| f.law.quadratic_n_s2_m2),

@@ -1,12 +1,18 @@
-//! The seed study's conclusions on the two seed ports (`cases/seed-sudden.toml`,
-//! `cases/seed-conical.toml`): at every velocity the conical port has a lower total-pressure drop
-//! and a lower damping coefficient; the pressure drop grows with the square of the velocity and
-//! c linearly (fits with r^2 > 0.99); every point converges on the default mesh. The full run adds
-//! the refinement study of the sudden port at 0.05 m/s (Richardson extrapolation, GCI).
+//! The seed study's findings on the two seed ports (`cases/seed-sudden.toml`,
+//! `cases/seed-conical.toml`), with the device's closed reservoirs (end plugs at both ends, the
+//! study's "constant axial velocity" ends, appendix E): at every velocity the conical port has a
+//! lower total-pressure drop and a lower damping coefficient; the pressure drop grows with the
+//! square of the velocity and c linearly (fits with r^2 > 0.99); the sudden port's outlet loss lies
+//! well above the Borda-Carnot loss of its area ratio ("clearly much more than predicted
+//! analytically ... the proximity of the boundary", E.3); the cones cut the inlet loss by a larger
+//! factor than the outlet loss (E.20, E.21); every point converges on the default mesh. The study's
+//! own ratios (dp_total 2.5x, c 5x lower for its design, E.5) are printed beside ours as notes, and
+//! so is the open-outlet solve of both ports, as the comparison it is. The full run adds the
+//! refinement study of the sudden port at 0.05 m/s (Richardson extrapolation, GCI).
 
-use super::measure::{line_fit, r_squared};
+use super::measure::{borda_carnot, line_fit, r_squared};
 use super::Check;
-use crate::case::Case;
+use crate::case::{Case, EndsKind};
 use crate::cases::EMBEDDED;
 use crate::commands::sweep::sweep;
 use crate::pipeline::{self, Summary};
@@ -36,6 +42,16 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
             c.flow.velocities = vec![0.01, 0.03, 0.1];
         }
     }
+    for case in [&sudden, &conical] {
+        out.push(Check::bound(
+            &format!("seed {}", case.name),
+            "closed ends (1 = end plugs)",
+            f64::from(u8::from(case.flow.ends == EndsKind::Closed)),
+            1.0,
+            false,
+            "the device's reservoirs, as the study modelled them",
+        ));
+    }
     let mut points = |case: &Case| -> anyhow::Result<Vec<Summary>> {
         let r = sweep(case, true)?;
         let name = format!("seed {}", case.name);
@@ -51,15 +67,44 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
     };
     let s = points(&sudden)?;
     let c = points(&conical)?;
+    // Borda-Carnot on the area ratio d^2/D^2 of the sudden port: (1 - sigma)^2 rho V_port^2 / 2.
+    let sigma = (sudden.port_diameter_m / sudden.inlet_diameter_m).powi(2);
+    let rho = sudden.fluid.density_kg_m3;
     for (a, b) in s.iter().zip(&c) {
         let v = a.velocity_m_s;
+        let borda = borda_carnot(sigma) * 0.5 * rho * a.port_velocity_m_s.powi(2);
+        out.push(Check::bound(
+            &format!("seed sudden v = {v} m/s"),
+            "dp_outlet / Borda-Carnot",
+            a.dp_outlet_pa / borda,
+            2.0,
+            false,
+            "well above it (at least 2x): the plug 2.7 mm behind the exit",
+        ));
+        out.push(Check::bound(
+            &format!("seed ports v = {v} m/s"),
+            "inlet cut / outlet cut by cones",
+            (a.dp_inlet_pa / b.dp_inlet_pa) / (a.dp_outlet_pa / b.dp_outlet_pa),
+            1.0,
+            false,
+            "cones cut the inlet loss more (E.20-E.21)",
+        ));
+        notes.push(format!(
+            "seed ports v = {v} m/s: sudden / conical dp_total {:.2}x (study 2.5x), c {:.2}x (study 5x), dp_inlet {:.2}x, dp_outlet {:.2}x; sudden dp_outlet {:.0} Pa = {:.2} Borda-Carnot ({borda:.0} Pa)",
+            a.dp_total_pa / b.dp_total_pa,
+            a.damping_n_s_m / b.damping_n_s_m,
+            a.dp_inlet_pa / b.dp_inlet_pa,
+            a.dp_outlet_pa / b.dp_outlet_pa,
+            a.dp_outlet_pa,
+            a.dp_outlet_pa / borda,
+        ));
         out.push(Check::bound(
             &format!("seed ports v = {v} m/s"),
             "dp_total conical / sudden",
             b.dp_total_pa / a.dp_total_pa,
             1.0,
             true,
-            "conical loses less (study: 2.5x)",
+            "conical loses less (study: 2.5x less)",
         ));
         out.push(Check::bound(
             &format!("seed ports v = {v} m/s"),
@@ -67,7 +112,7 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
             b.damping_n_s_m / a.damping_n_s_m,
             1.0,
             true,
-            "conical damps less (study: 5x)",
+            "conical damps less (study: 5x less)",
         ));
     }
     for (name, rows) in [("seed sudden", &s), ("seed conical", &c)] {
@@ -124,6 +169,17 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
                 r.velocity_m_s, r.iterations, r.wall_seconds, r.convergence, r.integral_variation, r.final_residuals
             ));
         }
+    }
+    // The open outlet (a fixed pressure 2.7 mm behind the port exit) as the comparison it is.
+    for case in [&sudden, &conical] {
+        let mut open = case.clone();
+        open.flow.ends = EndsKind::Open;
+        let v = 0.05;
+        let r = pipeline::solve(&open, v, |_| {})?.summary;
+        notes.push(format!(
+            "comparison, open outlet, {} v = {v} m/s: dp_inlet {:.0} Pa, dp_outlet {:.0} Pa, dp_total {:.0} Pa, F_z {:.1} N, c {:.0} N s/m, converged {} ({:?})",
+            case.name, r.dp_inlet_pa, r.dp_outlet_pa, r.dp_total_pa, r.force_z_n, r.damping_n_s_m, r.converged, r.convergence
+        ));
     }
     if !quick {
         let v = 0.05;

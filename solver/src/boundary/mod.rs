@@ -1,7 +1,7 @@
 //! Boundary conditions: patch objects behind one trait, reduced to per-face [`Condition`]s.
 //!
 //! A [`PatchCondition`] says what a patch *is* (velocity inlet, pressure outlet, wall, axis,
-//! piston); it answers for each solved variable with a mathematical [`Condition`], whose
+//! end plug); it answers for each solved variable with a mathematical [`Condition`], whose
 //! coefficients (OpenFOAM's `valueInternalCoeffs`/`valueBoundaryCoeffs` and
 //! `gradientInternalCoeffs`/`gradientBoundaryCoeffs`) are all the discretisation ever sees.
 //! Whether a boundary face's mass flux is fixed (by the velocity) or driven by the pressure
@@ -10,13 +10,13 @@
 mod axis;
 mod inlet;
 mod outlet;
-mod piston;
+mod plug;
 mod wall;
 
 pub use axis::Axis;
 pub use inlet::{InletProfile, VelocityInlet};
 pub use outlet::PressureOutlet;
-pub use piston::PistonOutlet;
+pub use plug::EndPlug;
 pub use wall::Wall;
 
 use crate::fvmesh::FvMesh;
