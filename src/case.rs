@@ -171,6 +171,14 @@ impl EndsKind {
             EndsKind::Open => "open",
         }
     }
+
+    /// What the ends are, in a few words for reports.
+    pub fn description(self) -> &'static str {
+        match self {
+            EndsKind::Closed => "the closed reservoirs' end plugs, moving with the sleeve",
+            EndsKind::Open => "velocity inlet and fixed-pressure outlet: an open system",
+        }
+    }
 }
 
 /// The inlet plane's velocity distribution.

@@ -18,6 +18,7 @@ use std::path::Path;
 /// The figures of one port in the default job.
 struct PortResult {
     name: String,
+    ends: crate::case::EndsKind,
     table: DampingJson,
     frf: FrfSweep,
     summary: FrfSummary,
@@ -54,6 +55,7 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
         print_summary(&format!("{} port", case.name), &summary);
         ports.push(PortResult {
             name: case.name.clone(),
+            ends: case.flow.ends,
             table,
             frf,
             summary,
@@ -138,10 +140,7 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
             "- {} port: damping table of the {} ends ({}), {} model, {} cells.\n",
             p.name,
             p.table.ends,
-            match p.table.ends.as_str() {
-                "closed" => "the closed reservoirs' end plugs, as in the device and the study",
-                _ => "velocity inlet and fixed-pressure outlet: an open system",
-            },
+            p.ends.description(),
             p.table.model,
             p.table.cells
         ));

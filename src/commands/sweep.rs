@@ -203,10 +203,7 @@ pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &P
         json.name,
         json.model,
         json.ends,
-        match case.flow.ends {
-            crate::case::EndsKind::Closed => "end plugs moving with the sleeve",
-            crate::case::EndsKind::Open => "velocity inlet, pressure outlet",
-        },
+        case.flow.ends.description(),
         json.cells
     );
     println!(
