@@ -115,7 +115,7 @@ mod tests {
     #[test]
     fn each_component_of_the_vector_equation_is_its_scalar_equation() {
         // A conical port (non-orthogonal faces: the explicit correction is read), a swirling
-        // velocity with different boundary conditions per component, every scheme: the shared
+        // velocity with different boundary conditions per component, every component-wise scheme: the shared
         // off-diagonals and each component's diagonal and source are those of the scalar
         // equation, operation for operation (the explicit transpose term is the same function in
         // both).
@@ -159,11 +159,12 @@ mod tests {
         let mu_cell: Vec<f64> = (0..g.n_cells())
             .map(|i| 1e-3 * (1.0 + (i % 4) as f64))
             .collect();
+        // Van Leer is left out: it limits the velocity vector with one limiter per face
+        // (OpenFOAM's vanLeerV), so its components are coupled by design.
         for scheme in [
             ConvectionScheme::Upwind,
             ConvectionScheme::LinearUpwind,
             ConvectionScheme::LimitedLinearUpwind,
-            ConvectionScheme::VanLeer,
             ConvectionScheme::Central,
         ] {
             let inputs = MomentumInputs {

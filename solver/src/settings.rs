@@ -29,10 +29,12 @@ pub enum ConvectionScheme {
     /// Linear upwind with the Barth-Jespersen cell limiter on the gradient (OpenFOAM's
     /// `linearUpwind` with `cellLimited Gauss linear 1`): no new extrema, second order where smooth.
     LimitedLinearUpwind,
-    /// TVD van Leer on unstructured meshes (Darwish & Moukalled 2003): `phi_f = phi_U +
-    /// 1/2 Psi(r) (phi_D - phi_U)`, `r = 2 grad(phi)_U . d / (phi_D - phi_U) - 1`,
-    /// `Psi = (r + |r|) / (1 + |r|)`: bounded, second order where smooth, and smooth enough in r not
-    /// to stall SIMPLE the way a cell limiter can.
+    /// TVD van Leer on unstructured meshes (Darwish & Moukalled 2003), in OpenFOAM's limited-scheme
+    /// form: `phi_f = phi_U + Psi(r) (phi_lin - phi_U)` with `phi_lin` the linear interpolation
+    /// (so `Psi = 1` is central differencing on graded meshes too), `r = 2 grad(phi)_U . d /
+    /// (phi_D - phi_U) - 1`, `Psi = (r + |r|) / (1 + |r|)`: bounded, second order where smooth,
+    /// and smooth enough in r not to stall SIMPLE the way a cell limiter can. The velocity takes
+    /// one limiter per face from the vector's change (OpenFOAM's `vanLeerV`), not one per component.
     VanLeer,
     /// Second-order central differencing (unbounded at high cell Peclet number).
     Central,

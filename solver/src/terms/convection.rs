@@ -66,10 +66,15 @@ fn convection_into<const K: usize>(
             upwind,
             downwind,
         };
+        let van_leer = match scheme {
+            ConvectionScheme::VanLeer => van_leer_limiter(mesh, face, psi, grad),
+            _ => 0.0,
+        };
         for c in 0..K {
             diag[c][p] += flux.max(0.0);
             diag[c][n] += (-flux).max(0.0);
-            let (psi_ud, psi_ho) = face_values(mesh, face, psi[c], grad[c], &limiter[c], scheme);
+            let (psi_ud, psi_ho) =
+                face_values(mesh, face, psi[c], grad[c], &limiter[c], van_leer, scheme);
             let correction = flux * (psi_ho - psi_ud);
             source[c][p] -= correction;
             source[c][n] += correction;
@@ -94,7 +99,36 @@ struct FaceStencil {
     downwind: usize,
 }
 
-/// The upwind and the high-order face value of `psi` on `face`.
+/// The van Leer limiter `Psi(r) = (r + |r|) / (1 + |r|)` of `face`, one for all `K` components:
+/// `r = 2 (dpsi . (d . grad(psi)_U)) / |dpsi|^2 - 1` with `dpsi = psi_D - psi_U` and
+/// `d = x_D - x_U` (OpenFOAM's `vanLeerV`, Jasak 1996). For a vector it limits along the direction
+/// of change, so the face value does not depend on the axes as component-wise limiting does; for
+/// a scalar it is the scalar `r` exactly.
+#[inline(always)]
+fn van_leer_limiter<const K: usize>(
+    mesh: &FvMesh,
+    face: FaceStencil,
+    psi: [&Field; K],
+    grad: [&[[f64; 2]]; K],
+) -> f64 {
+    let g = &mesh.mesh;
+    let (u, d) = (face.upwind, face.downwind);
+    let (xd, xu) = (g.cell_centre[d], g.cell_centre[u]);
+    let (mut jump2, mut slope) = (0.0, 0.0);
+    for c in 0..K {
+        let jump = psi[c].internal[d] - psi[c].internal[u];
+        jump2 += jump * jump;
+        slope += jump * (grad[c][u][Z] * (xd[Z] - xu[Z]) + grad[c][u][R] * (xd[R] - xu[R]));
+    }
+    if jump2 <= 1e-300 {
+        return 0.0;
+    }
+    let r = 2.0 * slope / jump2 - 1.0;
+    (r + r.abs()) / (1.0 + r.abs())
+}
+
+/// The upwind and the high-order face value of `psi` on `face`; `van_leer` is the face's
+/// limiter when `scheme` is van Leer.
 #[inline(always)]
 fn face_values(
     mesh: &FvMesh,
@@ -102,14 +136,11 @@ fn face_values(
     psi: &Field,
     grad: &[[f64; 2]],
     limiter: &[f64],
+    van_leer: f64,
     scheme: ConvectionScheme,
 ) -> (f64, f64) {
     let g = &mesh.mesh;
-    let FaceStencil {
-        f,
-        upwind,
-        downwind,
-    } = face;
+    let FaceStencil { f, upwind, .. } = face;
     let psi_ud = psi.internal[upwind];
     let psi_ho = match scheme {
         ConvectionScheme::Upwind => psi_ud,
@@ -123,15 +154,9 @@ fn face_values(
             psi_ud + limiter[upwind] * delta
         }
         ConvectionScheme::VanLeer => {
-            let jump = psi.internal[downwind] - psi_ud;
-            if jump.abs() <= 1e-300 {
-                psi_ud
-            } else {
-                let (xd, xu) = (g.cell_centre[downwind], g.cell_centre[upwind]);
-                let slope = grad[upwind][Z] * (xd[Z] - xu[Z]) + grad[upwind][R] * (xd[R] - xu[R]);
-                let r = 2.0 * slope / jump - 1.0;
-                psi_ud + 0.5 * (r + r.abs()) / (1.0 + r.abs()) * jump
-            }
+            let (p, n) = mesh.cells_of(f);
+            let linear = mesh.interpolate(f, psi.internal[p], psi.internal[n]);
+            psi_ud + van_leer * (linear - psi_ud)
         }
         ConvectionScheme::Central => {
             let (p, n) = mesh.cells_of(f);
@@ -185,4 +210,122 @@ pub fn barth_jespersen(mesh: &FvMesh, psi: &Field, grad: &[[f64; 2]]) -> Vec<f64
         }
     }
     limiter
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::Condition;
+    use crate::gradient::green_gauss;
+    use geometry::{Mesh, MeshControls, Outline};
+
+    /// A pipe graded towards its wall, so neighbouring cells differ in size.
+    fn graded_pipe() -> FvMesh {
+        let o = Outline::pipe(0.02, 0.05).unwrap();
+        let controls = MeshControls {
+            radial_cells: 10,
+            wall_grading: 6.0,
+            ..Default::default()
+        };
+        FvMesh::new(Mesh::build(&o, &controls).unwrap())
+    }
+
+    fn field(mesh: &FvMesh, value: impl Fn([f64; 2]) -> f64) -> Field {
+        let nb = mesh.mesh.n_faces() - mesh.n_internal();
+        let mut psi = Field::new(mesh, 0.0, vec![Condition::ZeroGradient; nb]);
+        for (i, x) in mesh.mesh.cell_centre.iter().enumerate() {
+            psi.internal[i] = value(*x);
+        }
+        psi.update_boundary(mesh);
+        psi
+    }
+
+    fn stencil(mesh: &FvMesh, f: usize, forward: bool) -> FaceStencil {
+        let (p, n) = mesh.cells_of(f);
+        let (upwind, downwind) = if forward { (p, n) } else { (n, p) };
+        FaceStencil {
+            f,
+            upwind,
+            downwind,
+        }
+    }
+
+    #[test]
+    fn van_leer_is_exact_for_a_linear_field_on_a_graded_mesh() {
+        // A linear field with its exact gradient has r = 1, Psi = 1: the face value must be the
+        // field at the face, which on unequal neighbours is the distance-weighted interpolation,
+        // not the mean of the two cells.
+        let mesh = graded_pipe();
+        let (a, b, c) = (3.0, 40.0, 25.0);
+        let psi = field(&mesh, |x| a + b * x[Z] + c * x[R]);
+        let grad = vec![[b, c]; mesh.n_cells()];
+        let mut unequal = 0;
+        for (f, p, n) in mesh.internal_faces() {
+            let x = mesh.mesh.face_centre[f];
+            let exact = a + b * x[Z] + c * x[R];
+            let mean = 0.5 * (psi.internal[p] + psi.internal[n]);
+            if (mean - exact).abs() > 1e-9 * exact.abs() {
+                unequal += 1;
+            }
+            for forward in [true, false] {
+                let face = stencil(&mesh, f, forward);
+                let lambda = van_leer_limiter(&mesh, face, [&psi], [&grad]);
+                let (_, ho) = face_values(
+                    &mesh,
+                    face,
+                    &psi,
+                    &grad,
+                    &[],
+                    lambda,
+                    ConvectionScheme::VanLeer,
+                );
+                assert!(
+                    (ho - exact).abs() < 1e-12 * exact.abs(),
+                    "face {f}: {ho} against {exact}"
+                );
+            }
+        }
+        assert!(unequal > 10, "the mesh must have unequal neighbours");
+    }
+
+    #[test]
+    fn vector_van_leer_does_not_depend_on_the_axes() {
+        // Rotating the velocity components by a fixed angle rotates the face values with them:
+        // one limiter from the vector's change, not one per component.
+        let mesh = graded_pipe();
+        let u = [
+            field(&mesh, |x| (300.0 * x[Z]).sin() + 50.0 * x[R]),
+            field(&mesh, |x| x[R] * (200.0 * x[Z]).cos() - 0.3),
+        ];
+        let (s, c) = 0.7f64.sin_cos();
+        let rotated = [
+            field(&mesh, |x| {
+                c * ((300.0 * x[Z]).sin() + 50.0 * x[R]) - s * (x[R] * (200.0 * x[Z]).cos() - 0.3)
+            }),
+            field(&mesh, |x| {
+                s * ((300.0 * x[Z]).sin() + 50.0 * x[R]) + c * (x[R] * (200.0 * x[Z]).cos() - 0.3)
+            }),
+        ];
+        let grad = [green_gauss(&mesh, &u[Z]), green_gauss(&mesh, &u[R])];
+        let grad_rot = [
+            green_gauss(&mesh, &rotated[Z]),
+            green_gauss(&mesh, &rotated[R]),
+        ];
+        let mut limited = 0;
+        for (f, _, _) in mesh.internal_faces() {
+            let face = stencil(&mesh, f, f % 2 == 0);
+            let a = van_leer_limiter(&mesh, face, [&u[Z], &u[R]], [&grad[Z], &grad[R]]);
+            let b = van_leer_limiter(
+                &mesh,
+                face,
+                [&rotated[Z], &rotated[R]],
+                [&grad_rot[Z], &grad_rot[R]],
+            );
+            assert!((a - b).abs() < 1e-9, "face {f}: {a} against {b}");
+            if a < 0.99 {
+                limited += 1;
+            }
+        }
+        assert!(limited > 10, "the field must be limited somewhere");
+    }
 }
