@@ -102,7 +102,7 @@ fn wall_file_name(fields_path: &Path) -> String {
 }
 
 /// Writes the wall faces as lines with their first-cell `yplus` and `port_wall` (1 port wall,
-/// 0 sleeve), in the same (possibly mirrored-back) coordinates as the cell fields.
+/// 0 sleeve or end plug), in the same (possibly mirrored-back) coordinates as the cell fields.
 fn write_walls(path: &Path, solved: &Solved, points: &[[f64; 2]]) -> anyhow::Result<()> {
     let mesh = &solved.solver.mesh.mesh;
     let (faces, yplus) = crate::pipeline::wall_yplus(&solved.solver, &solved.solution);
