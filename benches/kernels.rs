@@ -20,7 +20,7 @@ fn developed() -> (SimpleSolver, Flow) {
     let (mut solver, _) = pipeline::build_solver(&case, 0.05).unwrap();
     let mut flow = pipeline::starting_flow(&case, &mut solver, 0.05).unwrap();
     for it in 1..=200 {
-        solver.iterate(&mut flow, it).unwrap();
+        solver.relaxed_iteration(&mut flow, it).unwrap();
     }
     (solver, flow)
 }
@@ -69,7 +69,7 @@ fn kernels(c: &mut Criterion) {
     c.bench_function("one SIMPLE iteration, k-epsilon (3.8k cells)", |b| {
         b.iter(|| {
             it += 1;
-            solver.iterate(&mut flow, it).unwrap()
+            solver.relaxed_iteration(&mut flow, it).unwrap()
         })
     });
 }

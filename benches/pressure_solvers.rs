@@ -46,7 +46,7 @@ fn main() {
         let (mut s, _) = pipeline::build_solver(&case, 0.05).unwrap();
         let mut flow = pipeline::starting_flow(&case, &mut s, 0.05).unwrap();
         for it in 1..=30 {
-            s.iterate(&mut flow, it).unwrap();
+            s.relaxed_iteration(&mut flow, it).unwrap();
         }
         let m = s.correction_matrix().clone();
         let mesh = &s.mesh;

@@ -87,6 +87,16 @@ enum Command {
         /// Coarser meshes and fewer points: a few minutes on 2 cores (part of the test suite).
         #[arg(long)]
         quick: bool,
+        /// Run the geometry battery instead: seeded designer ports, both models, both
+        /// directions, both kinds of ends (battery.json, exit 4 when a point gives no answer).
+        #[arg(long)]
+        battery: bool,
+        /// Battery seed.
+        #[arg(long, default_value_t = portdamp::validate::battery::SEED)]
+        seed: u64,
+        /// Battery ports.
+        #[arg(long, default_value_t = portdamp::validate::battery::PORTS)]
+        ports: usize,
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -120,7 +130,17 @@ fn main() -> ExitCode {
             quiet,
         } => commands::solve::run(&case, velocity, &out, quiet),
         Command::Sweep { case, out, quiet } => commands::sweep::run(&case, &out, quiet),
-        Command::Validate { quick, out } => match commands::validate::run(quick, &out) {
+        Command::Validate {
+            quick,
+            battery,
+            seed,
+            ports,
+            out,
+        } => match if battery {
+            commands::validate::battery(seed, ports, &out)
+        } else {
+            commands::validate::run(quick, &out)
+        } {
             Ok(true) => Ok(()),
             Ok(false) => {
                 eprintln!("error: a validation check failed (see the table)");

@@ -9,9 +9,9 @@ use serde::Serialize;
 use solver::boundary::{
     Axis, EndPlug, InletProfile, PatchCondition, PressureOutlet, VelocityInlet, Wall,
 };
+use solver::flow::Residuals;
 use solver::fvmesh::FvMesh;
 use solver::report;
-use solver::simple::Residuals;
 use solver::turbulence::inlet_turbulence;
 use solver::{Flow, SimpleSolver, Solution};
 use std::time::Instant;
@@ -38,8 +38,22 @@ pub struct Summary {
     pub converged: bool,
     /// How it converged: "residuals", "integrals" (continuity on a plateau) or "not-converged".
     pub convergence: solver::monitor::Convergence,
-    /// Relative variation of dp_total and force_z over the last settling window.
+    /// Relative variation of dp_total and force_z over the last settling window (sampled every
+    /// iteration, so no limit cycle passes as settled).
     pub integral_variation: Option<f64>,
+    /// The algorithm switches, in order: SIMPLEC to pseudo-transient continuation (when it
+    /// diverged or stalled) and on to the time loop (when no steady answer was found).
+    pub fallbacks: Vec<solver::Fallback>,
+    /// For a time-averaged answer, half the peak-to-peak range of dp_total over the averaging
+    /// periods, Pa.
+    pub dp_total_amplitude_pa: Option<f64>,
+    /// For a time-averaged answer, half the peak-to-peak range of the port force, N.
+    pub force_z_amplitude_n: Option<f64>,
+    /// For a time-averaged answer, the dominant frequency of dp_total, Hz.
+    pub dominant_frequency_hz: Option<f64>,
+    /// The time loop's statistics (steps, dt, periods, mean, min and max of dp_total and the
+    /// force), when it ran.
+    pub time_average: Option<solver::transient::TimeAverage>,
     /// Relative (reservoir bulk) velocity, m/s; negative is reverse flow.
     pub velocity_m_s: f64,
     /// Bulk velocity in the narrowest section, m/s.
@@ -302,6 +316,21 @@ fn summarise(
         converged: sol.converged,
         convergence: sol.convergence,
         integral_variation: sol.integral_variation,
+        fallbacks: sol.fallbacks.clone(),
+        dp_total_amplitude_pa: sol.time_average.as_ref().map(|t| t.dp_total_pa.amplitude()),
+        force_z_amplitude_n: sol.time_average.as_ref().map(|t| t.force_z_n.amplitude()),
+        dominant_frequency_hz: sol
+            .time_average
+            .as_ref()
+            .and_then(|t| t.dominant_frequency_hz),
+        time_average: sol
+            .time_average
+            .clone()
+            .map(|t| solver::transient::TimeAverage {
+                dp_total_pa: t.dp_total_pa.signed(sign),
+                force_z_n: t.force_z_n.signed(sign),
+                ..t
+            }),
         velocity_m_s: v,
         port_velocity_m_s: case.port_velocity(v),
         reynolds_port: case.port_reynolds(v),

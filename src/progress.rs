@@ -1,6 +1,6 @@
 //! Residual reporting during a solve: a live line on a terminal, periodic log lines otherwise.
 
-use solver::simple::Residuals;
+use solver::flow::Residuals;
 use std::io::{IsTerminal, Write};
 
 /// Prints residuals of a running solve to stderr.

@@ -232,17 +232,29 @@ fn export_openfoam_refuses_zero_iterations() {
 }
 
 #[test]
-fn diverging_solve_stops_naming_iteration_and_equation() {
-    // Full SIMPLE steps with no relaxation and central differencing at Re_port ~ 58 000.
+fn a_diverging_simplec_is_named_and_the_answer_is_not_called_converged() {
+    // Full SIMPLE steps with no relaxation and central differencing at Re_port ~ 58 000, laminar:
+    // SIMPLEC diverges at once; pseudo-transient continuation and the time loop (50 iterations and
+    // 100 steps here) find no steady or settled answer. The solve says where SIMPLEC diverged and
+    // in which equation, writes its last state and marks it not converged.
     let text = seed("seed-sudden.toml").replace("model = \"k-epsilon\"", "model = \"laminar\"")
-        + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n";
+        + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n\
+           max_iterations = 50\n";
     let (code, err, out) = solve("diverge", &text);
-    assert_eq!(code, 3, "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("diverged at iteration") && err.contains("equation"),
+        err.contains("SIMPLEC gave no answer")
+            && err.contains("diverged at iteration")
+            && err.contains("equation"),
         "{err}"
     );
-    assert!(!out.join("summary.json").exists() && !out.join("fields.vtu").exists());
+    assert!(err.contains("gave no answer of any kind"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["converged"], false);
+    assert_eq!(summary["convergence"], "not-converged");
+    assert_eq!(summary["fallbacks"][0]["from"], "SIMPLEC");
+    assert!(out.join("time-history.csv").exists());
 }
 
 #[test]

@@ -133,13 +133,15 @@ fn sweep_writes_a_signed_table_and_keeps_unconverged_points() {
 }
 
 #[test]
-fn an_unconverged_point_is_marked_false_and_reported() {
+fn a_sweep_without_any_answer_is_written_marked_and_exits_3() {
+    // 20 iterations a steady algorithm and 40 time steps answer no point.
     let text = seed().replace(
         "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
         "velocities = [0.01, 0.02]",
     ) + "\n[mesh]\nradial_cells = 8\n[solver]\nmax_iterations = 20\n";
     let (code, _stdout, stderr, out) = run("unconverged", &text);
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(code, 3, "{stderr}");
+    assert!(stderr.contains("no converged answer"), "{stderr}");
     let csv = std::fs::read_to_string(out.join("damping.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "no row dropped: {csv}");
     assert!(csv.lines().skip(1).all(|l| l.ends_with(",false")), "{csv}");
@@ -147,6 +149,8 @@ fn an_unconverged_point_is_marked_false_and_reported() {
         stderr.contains("did not converge") && stderr.contains("0.01"),
         "{stderr}"
     );
+    let svg = std::fs::read_to_string(out.join("damping.svg")).unwrap();
+    assert!(svg.contains("NOT converged"), "the plot marks the points");
 }
 
 #[test]
@@ -200,10 +204,10 @@ fn bad_sweep_input_exits_2() {
 }
 
 #[test]
-fn a_diverged_point_is_reported_and_the_others_are_still_written() {
-    // Steady laminar flow at Re_port 5.8e5 has no converged state: with the open outlet, whose
-    // backflow feeds the instability, that point diverges (with the closed ends it wanders
-    // unconverged instead).
+fn a_point_without_an_answer_is_marked_and_the_others_are_still_written() {
+    // Steady laminar flow at Re_port 5.8e5 has no converged state, and 300 iterations a steady
+    // algorithm and 600 time steps do not settle its time mean: that point is written, marked
+    // unconverged in the table, the plots and damping.json, and the sweep still succeeds.
     let text = seed()
         .replace(
             "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
@@ -212,16 +216,20 @@ fn a_diverged_point_is_reported_and_the_others_are_still_written() {
         .replace("model = \"k-epsilon\"", "model = \"laminar\"")
         .replace("ends = \"closed\"", "ends = \"open\"")
         + "\n[mesh]\nradial_cells = 8\n[solver]\nmax_iterations = 300\n";
-    let (code, _stdout, stderr, out) = run("diverged", &text);
-    assert_eq!(code, 3, "{stderr}");
+    let (code, _stdout, stderr, out) = run("unanswered", &text);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("[0.5] m/s"), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("damping.csv")).expect("the table");
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csv}");
     assert!(
-        stderr.contains("0.5 m/s") && stderr.contains("diverged"),
-        "{stderr}"
+        rows[0].ends_with(",true") && rows[1].ends_with(",false"),
+        "{csv}"
     );
-    let csv =
-        std::fs::read_to_string(out.join("damping.csv")).expect("the table of the other points");
-    assert_eq!(csv.lines().count(), 2, "{csv}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("damping.json")).unwrap()).unwrap();
-    assert_eq!(json["failed_velocities_m_s"], serde_json::json!([0.5]));
+    assert_eq!(json["unconverged_velocities_m_s"], serde_json::json!([0.5]));
+    assert_eq!(json["rows"][1]["convergence"], "not-converged");
+    let svg = std::fs::read_to_string(out.join("damping.svg")).unwrap();
+    assert!(svg.contains("NOT converged"));
 }

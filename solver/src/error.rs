@@ -16,6 +16,12 @@ pub enum SolverError {
         /// The offending normalised residual (may be NaN or infinite).
         residual: f64,
     },
+    /// The iteration budget was spent without an answer of any kind.
+    #[error("no converged answer: every solve ran out of its budget ({iterations} iterations) without converging")]
+    NotConverged {
+        /// Iterations run.
+        iterations: usize,
+    },
     /// The sparse factorisation failed (singular or indefinite matrix).
     #[error("linear solve of the {equation} equation failed: {reason}")]
     LinearSolve {

@@ -11,7 +11,12 @@
 //!   momentum's `FvVectorMatrix` (shared a_N, a_P and source per component), built from named
 //!   terms (`convection`, `diffusion`, `source`), solved by [`linear`];
 //! - [`gradient`]: Green-Gauss gradients with the axisymmetric wedge side-face term;
-//! - [`momentum`], [`pressure`], [`simple`]: the two halves of SIMPLE(C) and the outer loop;
+//! - [`flow`]: the flow state a loop carries;
+//! - [`momentum`] and [`u_eqn`]: the momentum equation's terms and the predictor's matrix with
+//!   `a()`, `h()` and the Rhie-Chow `flux()`; [`pressure`]: the correction's kernels;
+//! - [`simple`]: the solver of one case and its named steps (momentum predictor, pressure
+//!   corrector, turbulence update); [`steady`]: the steady loop, SIMPLEC with pseudo-transient
+//!   continuation as its fallback; [`stop`] and [`monitor`]: when a loop stops;
 //! - [`report`]: the integrals a user reads (pressure drops, port force, damping).
 //!
 //! All quantities are SI; areas and volumes are per radian of revolution, so a mass flux `phi` is
@@ -22,8 +27,10 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod boundary;
+pub mod cycle;
 pub mod error;
 pub mod field;
+pub mod flow;
 pub mod fvmesh;
 pub mod gradient;
 pub mod linear;
@@ -35,10 +42,17 @@ pub mod pressure;
 pub mod report;
 pub mod settings;
 pub mod simple;
+pub mod steady;
+pub mod stop;
 pub mod terms;
+pub mod transient;
 pub mod turbulence;
+pub mod u_eqn;
 
 pub use error::SolverError;
 pub use settings::{ConvectionScheme, Fluid, PressureCoupling, SolverSettings};
 
-pub use simple::{Flow, Residuals, SimpleSolver, Solution};
+pub use flow::{Flow, Residuals};
+pub use simple::SimpleSolver;
+pub use steady::{Fallback, Solution};
+pub use stop::StopCriterion;

@@ -3,11 +3,13 @@
 //! Flows past sharp edges can hold the continuity residual on a plateau (a small local limit
 //! cycle at a lip) while everything a user reads has stopped changing. The monitor samples both
 //! integrals every `every` iterations and calls them *settled* when, over the last `window`
-//! iterations, each varied by less than `tolerance` of its magnitude.
+//! iterations, each varied by less than `tolerance` of its magnitude. The steady loop samples
+//! every iteration: a sample every n-th iteration cannot see a limit cycle of period n (a
+//! period-2 flip-flop sampled on even iterations looks perfectly still).
 
+use crate::flow::Flow;
 use crate::fvmesh::FvMesh;
 use crate::report;
-use crate::simple::Flow;
 use geometry::PatchKind;
 use serde::Serialize;
 
@@ -20,8 +22,23 @@ pub enum Convergence {
     /// Momentum and turbulence residuals fell below `plateau_tolerance` and the integrals settled,
     /// with the continuity residual held on a plateau.
     Integrals,
+    /// No steady answer: the time loop's means over whole periods settled (see
+    /// [`crate::transient`]).
+    TimeAveraged,
     /// The iteration limit was reached first.
     NotConverged,
+}
+
+impl Convergence {
+    /// The name written to `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Convergence::Residuals => "residuals",
+            Convergence::Integrals => "integrals",
+            Convergence::TimeAveraged => "time-averaged",
+            Convergence::NotConverged => "not-converged",
+        }
+    }
 }
 
 /// What a user reads off one outer iteration: the convergence history of a solve.
@@ -126,5 +143,33 @@ impl IntegralMonitor {
     /// True when both integrals varied by less than the tolerance over the last window.
     pub fn settled(&self) -> bool {
         self.variation().is_some_and(|v| v < self.tolerance)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_period_two_flip_flop_never_settles_when_every_iteration_is_sampled() {
+        // dp_total alternating between +3330 and -839 Pa on alternate iterations (a state seen on
+        // a 45-degree exit cone with a pressure outlet): sampled every 10th iteration it looks
+        // constant; sampled every iteration its variation is (3330 + 839) / |last|.
+        let value = |it: usize| if it % 2 == 0 { 3330.0 } else { -839.0 };
+        let mut every_tenth = IntegralMonitor::new(10, 300, 1e-3);
+        let mut every = IntegralMonitor::new(1, 300, 1e-3);
+        for it in 1..=2000 {
+            if every_tenth.due(it) {
+                every_tenth.push(it, [value(it), 1.0]);
+            }
+            every.push(it, [value(it), 1.0]);
+        }
+        assert!(
+            every_tenth.settled(),
+            "the sampling blind spot this guards against"
+        );
+        assert!(!every.settled());
+        let v = every.variation().unwrap();
+        assert!((v - (3330.0 + 839.0) / 3330.0).abs() < 1e-12, "{v}");
     }
 }

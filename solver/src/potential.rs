@@ -14,8 +14,9 @@
 //! runs) and its flux correction.
 
 use crate::error::SolverError;
+use crate::flow::Flow;
 use crate::gradient::green_gauss;
-use crate::simple::{Flow, SimpleSolver};
+use crate::simple::SimpleSolver;
 use geometry::{R, Z};
 
 impl SimpleSolver {

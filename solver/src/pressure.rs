@@ -1,11 +1,12 @@
 //! The pressure-correction half of SIMPLE(C) with Rhie-Chow face fluxes.
 //!
 //! Face mass flux from the predicted velocities (Rhie & Chow 1983, with Majumdar's 1988
-//! under-relaxation correction so the converged answer does not depend on `relax_u`):
+//! under-relaxation correction so the converged answer depends neither on `relax_u` nor on a
+//! pseudo time step; `beta` is the share of `a_P` they add, `1 - alpha_u` for relaxation alone):
 //!
 //! ```text
 //! phi*_f = rho [ ubar_f . S_f - D_f ( (S.S/S.d)(p_N - p_P) - gradbar(p)_f . E_f ) ]
-//!          + (1 - alpha_u) (phi_f^old - rho ubar_f^old . S_f),          D = V / a_P
+//!          + beta_f (phi_f^old - rho ubar_f^old . S_f),          D = V / a_P
 //! ```
 //!
 //! The correction `p'` solves `-laplacian(rho D^c, p') = -div(phi*)` with `D^c = V / a_P` (SIMPLE)
@@ -62,8 +63,8 @@ pub struct RhieChowInputs<'a> {
     pub grad_p: &'a [[f64; 2]],
     /// `V / a_P` per cell with the relaxed a_P, m^3 s/kg (per-radian volume over kg/s per radian).
     pub rau: &'a [f64],
-    /// Momentum relaxation factor.
-    pub relax_u: f64,
+    /// Share of `a_P` the iteration's inertia (relaxation, pseudo time) added, per cell.
+    pub inertia: &'a [f64],
     /// Previous corrected face flux and its interpolated-velocity part (Majumdar correction).
     pub previous: Option<(&'a [f64], &'a [f64])>,
     /// Per boundary face: true when the flux floats with a fixed pressure.
@@ -85,7 +86,8 @@ pub fn rhie_chow_flux(mesh: &FvMesh, x: &RhieChowInputs) -> Vec<f64> {
         let smooth = a * (gz * e[Z] + gr * e[R]);
         phi[f] -= x.rho * d_f * (compact - smooth);
         if let Some((phi_old, interp_old)) = x.previous {
-            phi[f] += (1.0 - x.relax_u) * (phi_old[f] - interp_old[f]);
+            let share = mesh.interpolate(f, x.inertia[o], x.inertia[n]);
+            phi[f] += share * (phi_old[f] - interp_old[f]);
         }
     }
     for (b, o) in mesh.boundary_faces() {

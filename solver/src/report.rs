@@ -14,8 +14,8 @@
 //! plus the viscous traction, taken from the wall-normal gradient of the tangential velocity
 //! (the normal viscous stress vanishes at a no-slip wall by continuity).
 
+use crate::flow::Flow;
 use crate::fvmesh::FvMesh;
-use crate::simple::Flow;
 use geometry::{PatchKind, R, Z};
 use std::f64::consts::PI;
 

@@ -1,110 +1,27 @@
-//! The SIMPLE(C) outer loop (Patankar & Spalding 1972; Van Doormaal & Raithby 1984).
+//! The SIMPLE(C) solver of one case and its named steps (Patankar & Spalding 1972; Van Doormaal &
+//! Raithby 1984).
 //!
-//! One iteration: momentum predictor with the current pressure, Rhie-Chow fluxes, pressure
-//! correction, then flux, velocity and pressure correction. The loop stops when every normalised
-//! residual is below the tolerance, and stops with [`SolverError::Diverged`] (naming the iteration
-//! and the equation) as soon as a residual or a field turns non-finite or exceeds the limit.
+//! One iteration is the momentum predictor with the current pressure
+//! ([`SimpleSolver::momentum_predictor`]), the pressure corrector with Rhie-Chow fluxes
+//! ([`SimpleSolver::pressure_corrector`]) and the turbulence update
+//! ([`SimpleSolver::correct_turbulence`]); the steady loop of [`crate::steady`] calls them with
+//! relaxation or a pseudo time step. A residual or a field that turns non-finite or exceeds the
+//! limit stops the iteration with [`SolverError::Diverged`], naming the iteration and the equation.
 
 use crate::boundary::{BoundarySet, Condition, PatchCondition};
 use crate::error::SolverError;
 use crate::field::Field;
+use crate::flow::{Flow, Residuals};
 use crate::fvmesh::FvMesh;
 use crate::gradient::{green_gauss, green_gauss_vector};
 use crate::linear::{BiCgStab, CorrectionSolver, KrylovControls};
-use crate::matrix::{FvMatrix, FvVectorMatrix};
-use crate::momentum::{self, MomentumInputs};
-use crate::monitor::{Convergence, IntegralMonitor, Sample};
-use crate::pressure::{self, RhieChowInputs};
-use crate::settings::{Fluid, PressureCoupling, SolverSettings};
-use crate::turbulence::KEpsilon;
+use crate::matrix::FvMatrix;
+use crate::momentum::MomentumInputs;
+use crate::pressure;
+use crate::settings::{Fluid, SolverSettings};
+use crate::turbulence::{KEpsilon, TurbulenceTime};
+use crate::u_eqn::{FluxInputs, Inertia, UEqn};
 use geometry::{PatchKind, R, Z};
-
-/// The flow state: velocity, pressure and face mass fluxes.
-#[derive(Debug, Clone)]
-pub struct Flow {
-    /// Velocity components (u_z, u_r), m/s.
-    pub u: [Field; 2],
-    /// Static pressure (kinematic pressure times density), Pa.
-    pub p: Field,
-    /// Face mass flux, kg/s per radian, out of the owner.
-    pub phi: Vec<f64>,
-    /// Turbulence kinetic energy (m^2/s^2) after a turbulent solve. The momentum equation carries
-    /// the isotropic Reynolds stress `2/3 rho k` inside `p` (as OpenFOAM's kinematic pressure
-    /// does), so the mean static pressure is `p - 2/3 rho k`; see [`Flow::static_pressure_offset`].
-    pub k: Option<Field>,
-}
-
-impl Flow {
-    /// `2/3 rho k` on boundary face `b` (index `f - n_internal`), Pa; 0 in laminar flow.
-    pub fn static_pressure_offset(&self, rho: f64, b: usize) -> f64 {
-        self.k
-            .as_ref()
-            .map_or(0.0, |k| 2.0 / 3.0 * rho * k.boundary[b])
-    }
-
-    /// Copies `k` into `self.k`, reusing its buffers after the first call.
-    pub fn sync_k(&mut self, k: &Field) {
-        match &mut self.k {
-            Some(own) if own.internal.len() == k.internal.len() => {
-                own.internal.copy_from_slice(&k.internal);
-                own.boundary.copy_from_slice(&k.boundary);
-            }
-            _ => self.k = Some(k.clone()),
-        }
-    }
-
-    /// `2/3 rho k` in cell `c`, Pa; 0 in laminar flow.
-    pub fn static_pressure_offset_cell(&self, rho: f64, c: usize) -> f64 {
-        self.k
-            .as_ref()
-            .map_or(0.0, |k| 2.0 / 3.0 * rho * k.internal[c])
-    }
-}
-
-/// Normalised residuals of one outer iteration.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Residuals {
-    /// Outer iteration, from 1.
-    pub iteration: usize,
-    /// Axial momentum.
-    pub u_z: f64,
-    /// Radial momentum.
-    pub u_r: f64,
-    /// Continuity: sum of cell mass imbalances of the predicted fluxes over the inlet mass flux.
-    pub continuity: f64,
-    /// Turbulence kinetic energy (0 for laminar flow).
-    pub k: f64,
-    /// Dissipation rate (0 for laminar flow).
-    pub epsilon: f64,
-}
-
-impl Residuals {
-    /// The largest residual.
-    pub fn max(&self) -> f64 {
-        self.u_z
-            .max(self.u_r)
-            .max(self.continuity)
-            .max(self.k)
-            .max(self.epsilon)
-    }
-}
-
-/// A finished solve.
-#[derive(Debug, Clone)]
-pub struct Solution {
-    /// The final flow state.
-    pub flow: Flow,
-    /// Residuals of every iteration.
-    pub history: Vec<Residuals>,
-    /// Inlet pressure, dp_total, port force and elapsed time of every iteration.
-    pub samples: Vec<Sample>,
-    /// True when the solve converged (by residuals or by settled integrals).
-    pub converged: bool,
-    /// How the solve ended.
-    pub convergence: Convergence,
-    /// Relative variation of dp_total and port force over the last settling window, if measured.
-    pub integral_variation: Option<f64>,
-}
 
 /// A SIMPLE(C) solver bound to one mesh, fluid, boundary set and settings.
 #[derive(Debug)]
@@ -120,17 +37,20 @@ pub struct SimpleSolver {
     /// Cell where p' = 0 when no boundary fixes the pressure level.
     pub reference_cell: Option<usize>,
     pub(crate) pressure_driven: Vec<bool>,
-    mu_face: Vec<f64>,
-    mu_cell: Vec<f64>,
+    pub(crate) mu_face: Vec<f64>,
+    pub(crate) mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
     pub(crate) pressure_solver: CorrectionSolver,
-    momentum_matrix: FvVectorMatrix,
+    /// The momentum predictor of the last iteration.
+    pub u_eqn: UEqn,
     pub(crate) correction_matrix: FvMatrix,
-    inlet_flux: f64,
+    pub(crate) inlet_flux: f64,
     pub(crate) previous: Option<(Vec<f64>, Vec<f64>)>,
     /// Cell gradients of the velocity the last iteration left (k-epsilon reads them, and the next
     /// iteration's momentum equations): reset with `previous` when a solve starts.
     pub(crate) grad_u: Option<[Vec<[f64; 2]>; 2]>,
+    /// The pressure gradient the momentum predictor used, for the corrector's Rhie-Chow flux.
+    grad_p: Option<Vec<[f64; 2]>>,
     /// The k-epsilon model, when the flow is turbulent.
     pub turbulence: Option<KEpsilon>,
 }
@@ -164,7 +84,7 @@ impl SimpleSolver {
         let n_cells = mesh.n_cells();
         let momentum_solver = BiCgStab::new(&mesh);
         let pressure_solver = CorrectionSolver::new(&mesh, &settings);
-        let momentum_matrix = FvVectorMatrix::zeros(&mesh);
+        let u_eqn = UEqn::new(&mesh);
         let correction_matrix = FvMatrix::zeros(&mesh);
         let mut solver = SimpleSolver {
             fluid,
@@ -176,11 +96,12 @@ impl SimpleSolver {
             mu_cell: vec![mu; n_cells],
             momentum_solver,
             pressure_solver,
-            momentum_matrix,
+            u_eqn,
             correction_matrix,
             inlet_flux: 0.0,
             previous: None,
             grad_u: None,
+            grad_p: None,
             turbulence: None,
             mesh,
         };
@@ -293,7 +214,7 @@ impl SimpleSolver {
     }
 
     /// Magnitude of the mass flux through the inlet patch, kg/s per radian.
-    fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
+    pub(crate) fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
         let g = &self.mesh.mesh;
         let inlet: f64 = g
             .patch(PatchKind::Inlet)
@@ -305,21 +226,82 @@ impl SimpleSolver {
         }
     }
 
-    /// One outer iteration; returns its residuals. It continues from the state the previous
-    /// iteration left (the previous fluxes for Rhie-Chow, the velocity gradients), which
-    /// [`SimpleSolver::solve`] and [`SimpleSolver::potential_flow`] reset: a caller that replaces
-    /// `flow` between iterations must start through one of them.
-    pub fn iterate(&mut self, flow: &mut Flow, iteration: usize) -> Result<Residuals, SolverError> {
+    /// One outer iteration with `inertia` in the momentum predictor and the turbulence relaxed by
+    /// `relax_turbulence`; returns its residuals. It continues from the state the previous
+    /// iteration left (the previous fluxes for Rhie-Chow, the velocity gradients), which a solve
+    /// and [`SimpleSolver::potential_flow`] reset: a caller that replaces `flow` between
+    /// iterations must start through one of them.
+    pub fn iterate(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+        inertia: Inertia,
+        relax_turbulence: f64,
+    ) -> Result<Residuals, SolverError> {
+        let [u_z, u_r] = self.momentum_predictor(flow, iteration, inertia)?;
+        let continuity = self.pressure_corrector(flow, iteration)?;
+        let time = match inertia {
+            Inertia::Transient { scheme, levels, .. } => levels.turbulence.as_ref().map(|t| {
+                (
+                    scheme,
+                    [&t[0][0][..], &t[1][0][..]],
+                    [&t[0][1][..], &t[1][1][..]],
+                )
+            }),
+            _ => None,
+        };
+        let rate = self.u_eqn.time_rate().to_vec();
+        let time = time.map(|(scheme, k, epsilon)| TurbulenceTime {
+            rate: &rate,
+            scheme,
+            k,
+            epsilon,
+        });
+        let [k, epsilon] = self.correct_turbulence(flow, iteration, relax_turbulence, time)?;
+        if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
+            return Err(SolverError::Diverged {
+                iteration,
+                equation: "p",
+                residual: f64::NAN,
+            });
+        }
+        Ok(Residuals {
+            iteration,
+            u_z,
+            u_r,
+            continuity,
+            k,
+            epsilon,
+        })
+    }
+
+    /// One SIMPLEC iteration with the settings' relaxation (the fast path of the steady loop).
+    pub fn relaxed_iteration(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+    ) -> Result<Residuals, SolverError> {
+        let inertia = Inertia::Relaxed {
+            alpha: self.settings.relax_u,
+        };
+        let relax_turbulence = self.settings.relax_turbulence_at(iteration);
+        self.iterate(flow, iteration, inertia, relax_turbulence)
+    }
+
+    /// The momentum predictor (OpenFOAM's `UEqn.H`): assemble with the current pressure and the
+    /// iteration's inertia, solve for the predicted velocity; returns the residuals of (u_z, u_r).
+    pub fn momentum_predictor(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+        inertia: Inertia,
+    ) -> Result<[f64; 2], SolverError> {
         let mesh = &self.mesh;
-        let rho = self.fluid.density_kg_m3;
-        let s = self.settings;
         let grad_p = green_gauss(mesh, &flow.p);
         let grad_u = match self.grad_u.take() {
             Some(g) => g,
             None => green_gauss_vector(mesh, &flow.u),
         };
-        let mut res = [0.0; 2];
-        let names = ["U_z", "U_r"];
         let inputs = MomentumInputs {
             phi: &flow.phi,
             u: &flow.u,
@@ -327,18 +309,19 @@ impl SimpleSolver {
             grad_p: &grad_p,
             mu_face: &self.mu_face,
             mu_cell: &self.mu_cell,
-            scheme: s.convection,
+            scheme: self.settings.convection,
         };
-        let m = &mut self.momentum_matrix;
-        momentum::assemble(mesh, &inputs, m);
-        m.relax(s.relax_u, [&flow.u[Z].internal, &flow.u[R].internal]);
+        self.u_eqn
+            .assemble(mesh, &inputs, inertia, self.fluid.density_kg_m3);
         let [uz, ur] = &mut flow.u;
         let reports = self.momentum_solver.solve_vector(
-            &self.mesh,
-            &self.momentum_matrix,
+            mesh,
+            &self.u_eqn.matrix,
             [&mut uz.internal, &mut ur.internal],
             &KrylovControls::default(),
         );
+        let names = ["U_z", "U_r"];
+        let mut res = [0.0; 2];
         for (c, rep) in [Z, R].into_iter().zip(reports) {
             // The solver's initial residual is the equation's normalised residual (OpenFOAM's).
             res[c] = rep.initial_residual;
@@ -350,39 +333,37 @@ impl SimpleSolver {
                 });
             }
             flow.u[c].update_boundary(mesh);
-            check(iteration, names[c], res[c], &s)?;
+            check(iteration, names[c], res[c], &self.settings)?;
         }
-        // Rhie-Chow fluxes from the predicted velocity.
-        let g = &mesh.mesh;
-        let a_p = &self.momentum_matrix.diag[Z];
-        let rau: Vec<f64> = (0..g.n_cells())
-            .map(|i| g.cell_volume[i] / a_p[i])
-            .collect();
-        let rau_c: Vec<f64> = match s.coupling {
-            PressureCoupling::Simple => rau.clone(),
-            PressureCoupling::Simplec => {
-                // SIMPLEC's d^c = V / (a_P - sum |a_nb|) (Van Doormaal & Raithby 1984). After
-                // relaxation a_P - sum |a_nb| >= a_P (1 - alpha_u) > 0 in a diagonally dominant
-                // row; the clamp is only a guard (d^c at most 1000 d) for rows where it is not.
-                let off = self.momentum_matrix.sum_abs_off_diagonal(mesh);
-                (0..g.n_cells())
-                    .map(|i| g.cell_volume[i] / (a_p[i] - off[i]).max(1e-3 * a_p[i]))
-                    .collect()
-            }
+        self.grad_p = Some(grad_p);
+        Ok(res)
+    }
+
+    /// The pressure corrector (OpenFOAM's `pEqn.H`): Rhie-Chow fluxes of the predicted velocity,
+    /// the correction `p'` from their imbalance, then flux, velocity and pressure corrected;
+    /// returns the continuity residual of the predicted fluxes.
+    pub fn pressure_corrector(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+    ) -> Result<f64, SolverError> {
+        let mesh = &self.mesh;
+        let rho = self.fluid.density_kg_m3;
+        let grad_p = match self.grad_p.take() {
+            Some(g) => g,
+            None => green_gauss(mesh, &flow.p),
         };
         let previous = self
             .previous
             .as_ref()
             .map(|(a, b)| (a.as_slice(), b.as_slice()));
-        let mut phi = pressure::rhie_chow_flux(
+        let mut phi = self.u_eqn.flux(
             mesh,
-            &RhieChowInputs {
+            &FluxInputs {
                 rho,
                 u: &flow.u,
                 p: &flow.p,
                 grad_p: &grad_p,
-                rau: &rau,
-                relax_u: s.relax_u,
                 previous,
                 pressure_driven: &self.pressure_driven,
             },
@@ -392,8 +373,8 @@ impl SimpleSolver {
             .map(|v| v.abs())
             .sum();
         let continuity = imbalance / self.inlet_flux;
-        check(iteration, "p", continuity, &s)?;
-        // Pressure correction.
+        check(iteration, "p", continuity, &self.settings)?;
+        let rau_c = self.u_eqn.r_at(mesh, self.settings.coupling);
         let gamma = pressure::correction_diffusivity(mesh, rho, &rau_c);
         let p_corr = self.solve_correction(&flow.p, &gamma, &mut phi, "p", false)?;
         let (mesh, g) = (&self.mesh, &self.mesh.mesh);
@@ -404,7 +385,7 @@ impl SimpleSolver {
             }
             flow.u[c].update_boundary(mesh);
         }
-        let alpha_p = s.effective_relax_p();
+        let alpha_p = self.settings.effective_relax_p();
         for i in 0..g.n_cells() {
             flow.p.internal[i] += alpha_p * p_corr.internal[i];
         }
@@ -412,103 +393,47 @@ impl SimpleSolver {
         flow.phi = phi;
         let interp = pressure::interpolated_flux(mesh, rho, &flow.u);
         self.previous = Some((flow.phi.clone(), interp));
-        // The corrected velocity's gradients: for k-epsilon now and the next momentum predictor.
+        Ok(continuity)
+    }
+
+    /// Corrects the turbulence model for the corrected velocity (relaxed by `relax`) and updates the
+    /// effective viscosity; returns the residuals of (k, epsilon), zero in laminar flow. The
+    /// velocity gradients it computes serve the next momentum predictor too.
+    pub fn correct_turbulence(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+        relax: f64,
+        time: Option<TurbulenceTime>,
+    ) -> Result<[f64; 2], SolverError> {
+        let mesh = &self.mesh;
         let grad_u = green_gauss_vector(mesh, &flow.u);
-        let mut turbulence_residuals = [0.0; 2];
+        let mut residuals = [0.0; 2];
         if let Some(ke) = self.turbulence.as_mut() {
-            turbulence_residuals = ke.correct(
+            residuals = ke.correct(
                 mesh,
                 &self.fluid,
                 &flow.u,
                 &grad_u,
                 &flow.phi,
-                s.turbulence_convection,
-                s.relax_turbulence_at(iteration),
+                self.settings.turbulence_convection,
+                relax,
+                time,
                 iteration,
             )?;
             let (cell, face) = ke.effective_viscosity(mesh, &self.fluid);
             self.mu_cell = cell;
             self.mu_face = face;
-            check(iteration, "k", turbulence_residuals[0], &s)?;
-            check(iteration, "epsilon", turbulence_residuals[1], &s)?;
-        }
-        if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
-            return Err(SolverError::Diverged {
-                iteration,
-                equation: "p",
-                residual: f64::NAN,
-            });
+            check(iteration, "k", residuals[0], &self.settings)?;
+            check(iteration, "epsilon", residuals[1], &self.settings)?;
+            flow.sync_k(&ke.k);
         }
         self.grad_u = Some(grad_u);
-        Ok(Residuals {
-            iteration,
-            u_z: res[Z],
-            u_r: res[R],
-            continuity,
-            k: turbulence_residuals[0],
-            epsilon: turbulence_residuals[1],
-        })
-    }
-
-    /// Iterates from `flow` until converged or `max_iterations`; `observe` sees every residual set.
-    pub fn solve(
-        &mut self,
-        mut flow: Flow,
-        mut observe: impl FnMut(&Residuals),
-    ) -> Result<Solution, SolverError> {
-        let mut history = Vec::new();
-        let mut convergence = Convergence::NotConverged;
-        let s = self.settings;
-        let mut monitor = IntegralMonitor::new(10, s.settle_window, s.integral_tolerance);
-        let mut samples = Vec::new();
-        let start = std::time::Instant::now();
-        let rho = self.fluid.density_kg_m3;
-        self.previous = None;
-        self.grad_u = None;
-        for it in 1..=s.max_iterations {
-            let r = self.iterate(&mut flow, it)?;
-            observe(&r);
-            history.push(r);
-            // The plane pressures need k (2/3 rho k is inside p): copied into flow's own buffer.
-            if let Some(ke) = &self.turbulence {
-                flow.sync_k(&ke.k);
-            }
-            let seconds = start.elapsed().as_secs_f64();
-            let sample = Sample::of(&self.mesh, &flow, rho, &self.mu_face, it, seconds);
-            samples.push(sample);
-            if r.max() < s.tolerance {
-                convergence = Convergence::Residuals;
-                break;
-            }
-            if monitor.due(it) {
-                monitor.push(it, [sample.dp_total_pa, sample.force_z_n]);
-                let others = r.u_z.max(r.u_r).max(r.k).max(r.epsilon);
-                if others < s.plateau_tolerance && monitor.settled() {
-                    convergence = Convergence::Integrals;
-                    break;
-                }
-            }
-        }
-        let converged = convergence != Convergence::NotConverged;
-        flow.k = self.turbulence.as_ref().map(|ke| ke.k.clone());
-        let integral_variation = monitor.variation();
-        if let Some(r) = self.reference_cell {
-            let p_ref = flow.p.internal[r];
-            flow.p.internal.iter_mut().for_each(|p| *p -= p_ref);
-            flow.p.update_boundary(&self.mesh);
-        }
-        Ok(Solution {
-            flow,
-            history,
-            samples,
-            converged,
-            convergence,
-            integral_variation,
-        })
+        Ok(residuals)
     }
 }
 
-fn check(
+pub(crate) fn check(
     iteration: usize,
     equation: &'static str,
     residual: f64,

@@ -6,7 +6,8 @@ use crate::output::plots::{line_plot, Series};
 use std::path::{Path, PathBuf};
 
 /// (name, rows of (velocity, dp_total, force, c)) of one sweep directory's `damping.json`.
-fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 4]>)> {
+/// A sweep's name and rows of (velocity, dp_total, force_z, damping, converged as 1 or 0).
+fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 5]>)> {
     let path = dir.join("damping.json");
     let text = std::fs::read_to_string(&path).map_err(|e| CaseError {
         key: "DIR".to_string(),
@@ -29,6 +30,11 @@ fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 4]>)> {
                 get("dp_total_pa")?,
                 get("force_z_n")?,
                 get("damping_n_s_m")?,
+                if r["converged"].as_bool().unwrap_or(false) {
+                    1.0
+                } else {
+                    0.0
+                },
             ])
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
@@ -37,7 +43,7 @@ fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 4]>)> {
 
 /// The `compare` subcommand.
 pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
-    let sweeps: Vec<(String, Vec<[f64; 4]>)> = dirs
+    let sweeps: Vec<(String, Vec<[f64; 5]>)> = dirs
         .iter()
         .map(|d| read_sweep(d))
         .collect::<anyhow::Result<_>>()?;
@@ -47,6 +53,7 @@ pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
             .map(|(n, rows)| Series {
                 label: n.clone(),
                 points: rows.iter().map(|r| (r[0], r[i])).collect(),
+                unconverged: rows.iter().map(|r| r[4] == 0.0).collect(),
             })
             .collect()
     };
@@ -81,7 +88,17 @@ pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
         );
         for r in rows {
             if let Some(b) = base.iter().find(|b| b[0] == r[0]) {
-                println!("{:>10.4} {:>16.4} {:>12.4}", r[0], r[1] / b[1], r[3] / b[3]);
+                let flag = if r[4] == 0.0 || b[4] == 0.0 {
+                    "  NOT converged"
+                } else {
+                    ""
+                };
+                println!(
+                    "{:>10.4} {:>16.4} {:>12.4}{flag}",
+                    r[0],
+                    r[1] / b[1],
+                    r[3] / b[3]
+                );
             }
         }
     }

@@ -52,6 +52,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
     let curves = |pick: &dyn Fn(&FrfSweep) -> &[f64]| -> Vec<Series> {
         runs.iter()
             .map(|(label, s)| Series {
+                unconverged: Vec::new(),
                 label: label.clone(),
                 points: s
                     .frequency_hz
@@ -84,6 +85,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
             let series: Vec<Series> = runs
                 .iter()
                 .map(|(label, s)| Series {
+                    unconverged: Vec::new(),
                     label: label.clone(),
                     points: (0..s.frequency_hz.len())
                         .map(|k| {

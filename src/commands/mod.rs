@@ -24,7 +24,9 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         {
             return 2;
         }
-        if let Some(SolverError::Diverged { .. }) = cause.downcast_ref::<SolverError>() {
+        if let Some(SolverError::Diverged { .. } | SolverError::NotConverged { .. }) =
+            cause.downcast_ref::<SolverError>()
+        {
             return 3;
         }
     }

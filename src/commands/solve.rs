@@ -6,6 +6,7 @@ use crate::output;
 use crate::pipeline::{self, Solved, Summary};
 use crate::progress::Progress;
 use anyhow::Context;
+use solver::monitor::Convergence;
 use std::path::Path;
 
 /// Reads a case file; a missing or unreadable file is bad input (exit code 2).
@@ -43,10 +44,11 @@ pub fn solve_case(
     let s = &solved.summary;
     progress.finish(&format!(
         "{} after {} iterations ({:.2} s): dp_total {:.6e} Pa, force_z {:.6e} N, c {:.6e} N s/m",
-        if s.converged {
-            "converged"
-        } else {
-            "NOT converged"
+        match s.convergence {
+            Convergence::Residuals => "converged (residuals)",
+            Convergence::Integrals => "converged (settled integrals)",
+            Convergence::TimeAveraged => "time-averaged (no steady state)",
+            Convergence::NotConverged => "NOT converged",
         },
         s.iterations,
         s.wall_seconds,
@@ -57,6 +59,39 @@ pub fn solve_case(
     output::write_fields(&out.join("fields.vtu"), &solved, case.fluid.density_kg_m3)?;
     output::write_json(&out.join("summary.json"), s)?;
     output::history::write_history(&out.join("history.csv"), &solved)?;
+    let time_history = out.join("time-history.csv");
+    if solved.solution.time_series.is_empty() {
+        // A stale series of an earlier run must not pass as this one's.
+        if time_history.exists() {
+            std::fs::remove_file(&time_history)?;
+        }
+    } else {
+        output::history::write_time_history(&time_history, &solved)?;
+    }
+    for f in &s.fallbacks {
+        eprintln!(
+            "note: {} gave no answer at iteration {} ({}); {} took over from the state of iteration {}",
+            f.from, f.iteration, f.reason, f.to, f.restarted_from
+        );
+    }
+    if let Some(t) = &s.time_average {
+        eprintln!(
+            "note: time loop: {} steps of {:.3e} s; dp_total {:.6e} Pa (min {:.6e}, max {:.6e}), F_z {:.6e} N \
+             (min {:.6e}, max {:.6e}) over {} whole period(s){}{}",
+            t.time_steps,
+            t.dt_s,
+            t.dp_total_pa.mean,
+            t.dp_total_pa.min,
+            t.dp_total_pa.max,
+            t.force_z_n.mean,
+            t.force_z_n.min,
+            t.force_z_n.max,
+            t.periods,
+            t.dominant_frequency_hz
+                .map_or(String::new(), |f| format!(", dominant frequency {f:.4} Hz")),
+            if t.settled { "" } else { "; the means had NOT settled" }
+        );
+    }
     Ok(solved)
 }
 
@@ -99,8 +134,9 @@ pub fn run(case: &Path, velocity: Option<f64>, out: &Path, quiet: bool) -> anyho
     }
     if !solved.summary.converged {
         eprintln!(
-            "warning: {} did not reach solver.tolerance = {:e} in {} iterations; results written but unconverged",
-            case.name, case.solver.tolerance, solved.summary.iterations
+            "warning: {} gave no answer of any kind in {} iterations (see fallbacks in summary.json); \
+             results written but unconverged",
+            case.name, solved.summary.iterations
         );
     }
     Ok(())

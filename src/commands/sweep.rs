@@ -10,6 +10,7 @@ use crate::pipeline::{self, Solved, Summary};
 use anyhow::Context;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
+use solver::SolverError;
 use std::path::Path;
 
 /// The outcome of a sweep: the points that produced a solution (converged or not), in velocity
@@ -146,6 +147,7 @@ pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
     let series = |label: &str, f: &dyn Fn(&Summary) -> f64| Series {
         label: label.to_string(),
         points: s.iter().map(|p| (p.velocity_m_s, f(p))).collect(),
+        unconverged: s.iter().map(|p| !p.converged).collect(),
     };
     let v = "relative velocity x' [m/s]";
     line_plot(
@@ -190,10 +192,21 @@ pub fn run(case_path: &Path, out: &Path, quiet: bool) -> anyhow::Result<()> {
     }
     let json = write_sweep(&case, &result.points, &failed, out)?;
     report(&case, &result.points, &json, out);
+    let all_unconverged = result.points.iter().all(|p| !p.summary.converged);
     match result.into_error() {
         Some(e) => Err(e),
+        // No answer at any velocity: the table is written, marked, and the sweep failed.
+        None if all_unconverged => Err(SolverError::NotConverged {
+            iterations: result_iterations(&json),
+        }
+        .into()),
         None => Ok(()),
     }
+}
+
+/// The most iterations any point of the sweep ran.
+fn result_iterations(json: &table::DampingJson) -> usize {
+    json.rows.iter().map(|r| r.iterations).max().unwrap_or(0)
 }
 
 /// Prints the table and flags unconverged points and y+ outside 30-100.

@@ -2,6 +2,8 @@
 
 use crate::output::write_json;
 use crate::validate;
+use crate::validate::battery;
+use rayon::prelude::*;
 use std::path::Path;
 
 /// The `validate` subcommand: exit code 4 when a check fails.
@@ -14,4 +16,40 @@ pub fn run(quick: bool, out: &Path) -> anyhow::Result<bool> {
     println!("{:.1} s", report.wall_seconds);
     write_json(&out.join("validation.json"), &report)?;
     Ok(report.passed())
+}
+
+/// `validate --battery`: every point of the seeded geometry battery; false when one gave no answer.
+pub fn battery(seed: u64, n_ports: usize, out: &Path) -> anyhow::Result<bool> {
+    let start = std::time::Instant::now();
+    let ports = battery::designer_ports(seed, n_ports);
+    let points = battery::points(&ports);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let rows: Vec<battery::Row> = points
+        .par_iter()
+        .map(|p| {
+            let row = battery::solve_point(&ports[p.port], p);
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            eprintln!("battery {k}/{}: {} {}", points.len(), row.port, row.answer);
+            row
+        })
+        .collect();
+    print!("{}", battery::table(&rows));
+    println!("{:.1} s", start.elapsed().as_secs_f64());
+    #[derive(serde::Serialize)]
+    struct BatteryJson<'a> {
+        seed: u64,
+        ports: &'a [battery::DesignerPort],
+        rows: &'a [battery::Row],
+        wall_seconds: f64,
+    }
+    write_json(
+        &out.join("battery.json"),
+        &BatteryJson {
+            seed,
+            ports: &ports,
+            rows: &rows,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        },
+    )?;
+    Ok(rows.iter().all(|r| r.ok))
 }

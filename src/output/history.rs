@@ -38,3 +38,26 @@ pub fn write_history(path: &Path, solved: &Solved) -> anyhow::Result<()> {
     }
     write_atomic(path, text.as_bytes())
 }
+
+/// The header of `time-history.csv`.
+pub const TIME_HEADER: &str = "time_s,iteration,dp_total_pa,force_z_n,inlet_pressure_pa";
+
+/// Writes the time loop's series of `solved` (one row per time step) to `path`, atomically; the
+/// signs as in `history.csv`.
+pub fn write_time_history(path: &Path, solved: &Solved) -> anyhow::Result<()> {
+    let sign = if solved.mirrored { -1.0 } else { 1.0 };
+    let mut text = String::from(TIME_HEADER);
+    text.push('\n');
+    for (t, s) in &solved.solution.time_series {
+        writeln!(
+            text,
+            "{:.9e},{},{:.9e},{:.9e},{:.9e}",
+            t,
+            s.iteration,
+            sign * s.dp_total_pa,
+            sign * s.force_z_n,
+            sign * s.inlet_pressure_pa
+        )?;
+    }
+    write_atomic(path, text.as_bytes())
+}

@@ -13,6 +13,9 @@ pub struct Series {
     pub label: String,
     /// Points.
     pub points: Vec<(f64, f64)>,
+    /// Per point, true when its solve did not converge (drawn as a large cross); empty when all
+    /// did.
+    pub unconverged: Vec<bool>,
 }
 
 const COLOURS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
@@ -101,6 +104,22 @@ pub fn line_plot(
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
             chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+        }
+        let flagged: Vec<(f64, f64)> = series
+            .iter()
+            .flat_map(|s| s.points.iter().zip(&s.unconverged))
+            .filter(|(_, &bad)| bad)
+            .map(|(p, _)| *p)
+            .collect();
+        if !flagged.is_empty() {
+            chart
+                .draw_series(
+                    flagged
+                        .iter()
+                        .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
+                )?
+                .label("NOT converged")
+                .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(3)));
         }
         chart
             .configure_series_labels()

@@ -10,6 +10,7 @@
 //!
 //! `--quick` runs every kind of case on coarser meshes and fewer points, in a few minutes.
 
+pub mod battery;
 pub mod fittings;
 pub mod laminar;
 pub mod measure;

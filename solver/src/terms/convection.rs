@@ -3,6 +3,13 @@
 //! First-order upwind is implicit; the chosen higher-order scheme enters by deferred correction
 //! (Khosla & Rubin 1974): `b_P -= phi_f (psi_f^HO - psi_f^UD)`, which converges to the high-order
 //! solution while the matrix stays an M-matrix.
+//!
+//! The term is assembled in its bounded form `div(phi, psi) - psi_P div(phi)` (OpenFOAM's `bounded
+//! Gauss`), which is the same equation once the fluxes balance but keeps `a_P = sum |a_N|` (plus the
+//! inflow through fixed-value faces) while they do not: a cell with net inflow, or a pressure
+//! outlet with backflow through a zero-gradient face, no longer lowers `a_P` below the sum of its
+//! neighbours', so the SIMPLEC denominator `a_P - sum |a_N|` stays positive and the pressure
+//! correction's operator SPD.
 
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
@@ -71,8 +78,9 @@ fn convection_into<const K: usize>(
             _ => 0.0,
         };
         for c in 0..K {
-            diag[c][p] += flux.max(0.0);
-            diag[c][n] += (-flux).max(0.0);
+            // Upwind a_P (outflow) minus the cell's net outflow: the inflow of the other side.
+            diag[c][p] += (-flux).max(0.0);
+            diag[c][n] += flux.max(0.0);
             let (psi_ud, psi_ho) =
                 face_values(mesh, face, psi[c], grad[c], &limiter[c], van_leer, scheme);
             let correction = flux * (psi_ho - psi_ud);
@@ -85,7 +93,7 @@ fn convection_into<const K: usize>(
         debug_assert_eq!(psi[c].conditions.len(), mesh.boundary_cells.len());
         for ((b, p), condition) in mesh.boundary_faces().zip(&psi[c].conditions) {
             let (vic, vbc) = condition.value_coeffs();
-            diag[c][p] += phi_b[b] * vic;
+            diag[c][p] += phi_b[b] * (vic - 1.0);
             source[c][p] -= phi_b[b] * vbc;
         }
     }
@@ -248,6 +256,36 @@ mod tests {
             upwind,
             downwind,
         }
+    }
+
+    #[test]
+    fn the_bounded_form_convects_no_constant_whatever_the_fluxes_and_stays_dominant() {
+        // div(phi c) - c div(phi) = 0 for a constant c and any flux, balanced or not: every row
+        // of the bounded upwind matrix sums to zero with zero-gradient boundaries (so A 1 = 0 and
+        // b = 0), and a_P = sum |a_N| (diagonal dominance, the M-matrix the SIMPLEC denominator
+        // needs), where the plain form's a_P falls below sum |a_N| in cells with net inflow.
+        let mesh = graded_pipe();
+        let g = &mesh.mesh;
+        let phi: Vec<f64> = (0..g.n_faces())
+            .map(|f| 1e-3 * ((f * 7919 % 13) as f64 - 6.0))
+            .collect();
+        let psi = field(&mesh, |_| 2.5);
+        let grad = green_gauss(&mesh, &psi);
+        let mut m = FvMatrix::zeros(&mesh);
+        convection(&mesh, &phi, &psi, &grad, ConvectionScheme::Upwind, &mut m);
+        let off = m.sum_abs_off_diagonal(&mesh);
+        let mut ones = vec![0.0; g.n_cells()];
+        m.multiply(&mesh, &vec![1.0; g.n_cells()], &mut ones);
+        for i in 0..g.n_cells() {
+            assert!(ones[i].abs() < 1e-15, "row {i} sums to {}", ones[i]);
+            assert_eq!(m.source[i], 0.0);
+            assert!((m.diag[i] - off[i]).abs() < 1e-15, "cell {i}");
+        }
+        let net = crate::pressure::net_outflow(&mesh, &phi);
+        assert!(
+            net.iter().any(|v| *v < -1e-6),
+            "some cells must have net inflow"
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! turbulence equations are sums of these calls.
 
 pub mod convection;
+pub mod ddt;
 pub mod diffusion;
 pub mod source;
 

@@ -12,6 +12,10 @@
 //! convection is upwind by default, so both matrices are M-matrices with non-negative sources
 //! and k, epsilon stay positive; a floor guards against round-off. In wall-adjacent cells the
 //! wall functions replace G and fix epsilon (not just a face value), see [`super::wall_functions`].
+//!
+//! The eddy viscosity is capped at [`MAX_VISCOSITY_RATIO`] times the molecular one: where an
+//! iterate drives epsilon to its floor with k finite, `k^2 / eps` would otherwise make a cell's
+//! `a_P` so large that the pressure correction loses it (its `D = V / a_P` tends to 0).
 
 use super::wall_functions::{WallFace, WallFunction, WallValues};
 use crate::boundary::BoundarySet;
@@ -22,6 +26,7 @@ use crate::gradient::green_gauss;
 use crate::linear::{BiCgStab, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::settings::{ConvectionScheme, Fluid};
+use crate::terms::ddt::{ddt, TimeScheme};
 use crate::terms::{convection, diffusion, explicit_source, implicit_source};
 use geometry::{R, Z};
 
@@ -50,6 +55,39 @@ impl Default for KEpsilonConstants {
             sigma_eps: 1.3,
         }
     }
+}
+
+/// The time derivative of a time-accurate step: `rho V / dt` per cell and the old levels
+/// (n, n-1) of k and epsilon.
+#[derive(Debug, Clone, Copy)]
+pub struct TurbulenceTime<'a> {
+    /// `rho V / dt` per cell, kg/s per radian.
+    pub rate: &'a [f64],
+    /// Backward-difference formula.
+    pub scheme: TimeScheme,
+    /// k at levels n and n-1, m^2/s^2.
+    pub k: [&'a [f64]; 2],
+    /// epsilon at levels n and n-1, m^2/s^3.
+    pub epsilon: [&'a [f64]; 2],
+}
+
+/// The solved state of the model (what a solve that goes back to an earlier iteration restores).
+#[derive(Debug, Clone)]
+pub struct KEpsilonState {
+    k: Field,
+    epsilon: Field,
+    mu_t: Vec<f64>,
+    wall_values: Vec<WallValues>,
+}
+
+/// Largest `mu_t / mu`: ANSYS Fluent's default solution limit on the turbulent viscosity ratio
+/// (Fluent User's Guide, "Solution Limits"). Ports at Re_port up to 1e5 converge to ratios of a
+/// few hundred, so the cap acts only on a diverging iterate.
+pub const MAX_VISCOSITY_RATIO: f64 = 1e5;
+
+/// `rho C_mu k^2 / eps`, capped at [`MAX_VISCOSITY_RATIO`] `mu` (Pa s).
+fn eddy_viscosity(rho: f64, mu: f64, c_mu: f64, k: f64, epsilon: f64) -> f64 {
+    (rho * c_mu * k * k / epsilon).min(MAX_VISCOSITY_RATIO * mu)
 }
 
 /// State and workspace of the k-epsilon model on one mesh.
@@ -111,7 +149,13 @@ impl KEpsilon {
             }
         }
         let mu_t = vec![
-            fluid.density_kg_m3 * constants.c_mu * initial[0].powi(2) / initial[1];
+            eddy_viscosity(
+                fluid.density_kg_m3,
+                fluid.viscosity_pa_s,
+                constants.c_mu,
+                initial[0],
+                initial[1]
+            );
             g.n_cells()
         ];
         KEpsilon {
@@ -150,8 +194,13 @@ impl KEpsilon {
                 self.k.internal[c] = k;
                 self.epsilon.internal[c] = e;
             }
-            self.mu_t[c] =
-                fluid.density_kg_m3 * c_mu * self.k.internal[c].powi(2) / self.epsilon.internal[c];
+            self.mu_t[c] = eddy_viscosity(
+                fluid.density_kg_m3,
+                fluid.viscosity_pa_s,
+                c_mu,
+                self.k.internal[c],
+                self.epsilon.internal[c],
+            );
         }
         self.k.update_boundary(mesh);
         self.epsilon.update_boundary(mesh);
@@ -174,8 +223,9 @@ impl KEpsilon {
             .internal_faces()
             .map(|(f, o, n)| mesh.interpolate(f, self.mu_t[o], self.mu_t[n]));
         let boundary = self.k.boundary.iter().zip(&self.epsilon.boundary);
+        let (mu, c_mu) = (fluid.viscosity_pa_s, self.constants.c_mu);
         let boundary =
-            boundary.map(|(&k, &e)| rho * self.constants.c_mu * k * k / e.max(self.floors[1]));
+            boundary.map(|(&k, &e)| eddy_viscosity(rho, mu, c_mu, k, e.max(self.floors[1])));
         let mut face: Vec<f64> = internal.chain(boundary).collect();
         for (w, v) in self.walls.iter().zip(&self.wall_values) {
             face[w.face] = v.mu_wall - fluid.viscosity_pa_s;
@@ -238,6 +288,7 @@ impl KEpsilon {
         phi: &[f64],
         scheme: ConvectionScheme,
         relax: f64,
+        time: Option<TurbulenceTime>,
         iteration: usize,
     ) -> Result<[f64; 2], SolverError> {
         let g = &mesh.mesh;
@@ -276,6 +327,9 @@ impl KEpsilon {
             &mut m.diag,
             (0..n).map(|i| c.c2 * rho * e[i] / k[i] * g.cell_volume[i]),
         );
+        if let Some(t) = time {
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.epsilon);
+        }
         m.relax(relax, e);
         fix_values(
             mesh,
@@ -295,6 +349,9 @@ impl KEpsilon {
             &mut m.diag,
             (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]),
         );
+        if let Some(t) = time {
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.k);
+        }
         m.relax(relax, k);
         let res_k = solve_bounded(mesh, &mut self.solver, m, &mut self.k, self.floors[0]);
         for (name, r, f) in [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)] {
@@ -307,9 +364,33 @@ impl KEpsilon {
             }
         }
         for i in 0..n {
-            self.mu_t[i] = rho * c.c_mu * self.k.internal[i].powi(2) / self.epsilon.internal[i];
+            self.mu_t[i] = eddy_viscosity(
+                rho,
+                mu,
+                c.c_mu,
+                self.k.internal[i],
+                self.epsilon.internal[i],
+            );
         }
         Ok([res_k, res_e])
+    }
+
+    /// A copy of the solved state.
+    pub fn state(&self) -> KEpsilonState {
+        KEpsilonState {
+            k: self.k.clone(),
+            epsilon: self.epsilon.clone(),
+            mu_t: self.mu_t.clone(),
+            wall_values: self.wall_values.clone(),
+        }
+    }
+
+    /// Goes back to a state [`KEpsilon::state`] copied.
+    pub fn restore(&mut self, s: &KEpsilonState) {
+        self.k.clone_from(&s.k);
+        self.epsilon.clone_from(&s.epsilon);
+        self.mu_t.clone_from(&s.mu_t);
+        self.wall_values.clone_from(&s.wall_values);
     }
 
     /// `y*` of every wall face from the last correction (aligned with `walls`).

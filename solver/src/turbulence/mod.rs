@@ -4,7 +4,7 @@
 pub mod k_epsilon;
 pub mod wall_functions;
 
-pub use k_epsilon::{KEpsilon, KEpsilonConstants};
+pub use k_epsilon::{KEpsilon, KEpsilonConstants, KEpsilonState, TurbulenceTime};
 pub use wall_functions::{WallFace, WallFunction};
 
 /// Inlet turbulence from an intensity `i` (fraction) and a length scale `l` (m) at bulk speed `u`:

@@ -1,0 +1,369 @@
+//! The steady loop: SIMPLEC as the fast path, pseudo-transient continuation when it fails, the
+//! time loop when no steady answer exists.
+//!
+//! The loop is given a [`StopCriterion`] and watches every iteration ([`Watch`]). When SIMPLEC
+//! diverges (a residual far above its best, a linear-solver failure, the divergence limit) the
+//! loop goes back to the best state it kept; when it stalls it goes on from where it is; either
+//! way it continues with pseudo-transient continuation: the same predictor and corrector with an
+//! implicit Euler pseudo-time term in place of the relaxation, at a local Courant number that
+//! grows as the residuals fall (switched evolution relaxation, Mulder & van Leer 1985; Kelley &
+//! Keyes 1998). The switch is recorded in the solution, and the answer's kind is what the stop
+//! criterion found, never more.
+
+use crate::error::SolverError;
+use crate::flow::{Flow, Residuals};
+use crate::monitor::{Convergence, IntegralMonitor, Sample};
+use crate::simple::SimpleSolver;
+use crate::stop::{StopCriterion, Trend, Watch};
+use crate::transient::{TimeAverage, TimeControls};
+use crate::turbulence::KEpsilonState;
+use crate::u_eqn::Inertia;
+use serde::Serialize;
+
+/// A finished solve.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// The final flow state.
+    pub flow: Flow,
+    /// Residuals of every iteration.
+    pub history: Vec<Residuals>,
+    /// Inlet pressure, dp_total, port force and elapsed time of every iteration.
+    pub samples: Vec<Sample>,
+    /// True when the solve converged (by residuals or by settled integrals).
+    pub converged: bool,
+    /// How the solve ended.
+    pub convergence: Convergence,
+    /// Relative variation of dp_total and port force over the last settling window, if measured.
+    pub integral_variation: Option<f64>,
+    /// The algorithm switches, in order (empty when SIMPLEC answered).
+    pub fallbacks: Vec<Fallback>,
+    /// The time statistics when the answer is (or was sought as) a time average.
+    pub time_average: Option<TimeAverage>,
+    /// Simulated time (s) and integrals at the end of every time step of the time loop.
+    pub time_series: Vec<(f64, Sample)>,
+}
+
+/// Why and when the loop changed algorithm.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fallback {
+    /// The iteration at which the switch was made.
+    pub iteration: usize,
+    /// The algorithm that gave no answer.
+    pub from: String,
+    /// What it did: "diverging", "stalled", "ran out of iterations" or the error it stopped with.
+    pub reason: String,
+    /// The iteration whose state the next algorithm started from.
+    pub restarted_from: usize,
+    /// The algorithm that took over.
+    pub to: String,
+}
+
+/// Courant number pseudo-transient continuation starts at: each cell's implicit inertia equals
+/// its steady `a_P`, an effective relaxation of 1/2, where every SIMPLEC failure of the geometry
+/// battery that relaxation 0.5 was tried on converged.
+const COURANT_START: f64 = 1.0;
+/// Largest local Courant number: inertia of 1/20 of `a_P`, SIMPLEC's relaxation 0.95 and more
+/// than the default 0.8 (Courant 4), so the step may outgrow the relaxation that failed only
+/// while the residuals keep falling.
+const COURANT_MAX: f64 = 20.0;
+/// Times pseudo-transient continuation halves its Courant numbers before it gives up: down to
+/// 1/16 of the start, an effective relaxation of 0.06.
+const BACK_OFFS: usize = 4;
+/// Iterations between two saved states (the best one is what a diverging SIMPLEC restarts from).
+const SNAPSHOT_EVERY: usize = 10;
+
+/// A state to go back to.
+#[derive(Debug, Clone)]
+struct Snapshot {
+    iteration: usize,
+    flow: Flow,
+    turbulence: Option<KEpsilonState>,
+    mu_cell: Vec<f64>,
+    mu_face: Vec<f64>,
+}
+
+/// How one phase ended.
+enum PhaseEnd {
+    Converged(Convergence),
+    /// The budget was spent.
+    Exhausted,
+    Stalled(usize),
+    Diverging(usize, String),
+}
+
+/// The record a solve keeps across phases.
+struct Record {
+    history: Vec<Residuals>,
+    samples: Vec<Sample>,
+    monitor: IntegralMonitor,
+    start: std::time::Instant,
+}
+
+impl SimpleSolver {
+    /// Solves from `flow` with the settings' stop criterion; `observe` sees every residual set.
+    pub fn solve(
+        &mut self,
+        flow: Flow,
+        observe: impl FnMut(&Residuals),
+    ) -> Result<Solution, SolverError> {
+        let stop = StopCriterion::steady(&self.settings);
+        self.solve_steady(flow, &stop, observe)
+    }
+
+    /// Solves from `flow` until `stop` is met: SIMPLEC; pseudo-transient continuation if SIMPLEC
+    /// diverges or stalls; the time loop if that finds no steady answer either, reporting the
+    /// time mean over whole periods. Each steady phase has `stop.max_iterations` iterations.
+    pub fn solve_steady(
+        &mut self,
+        mut flow: Flow,
+        stop: &StopCriterion,
+        mut observe: impl FnMut(&Residuals),
+    ) -> Result<Solution, SolverError> {
+        self.previous = None;
+        self.grad_u = None;
+        let mut record = Record {
+            history: Vec::new(),
+            samples: Vec::new(),
+            monitor: IntegralMonitor::new(1, stop.settle_window, stop.integral_tolerance),
+            start: std::time::Instant::now(),
+        };
+        let mut best = self.snapshot(0, &flow);
+        let mut fallbacks = Vec::new();
+        let mut time_average = None;
+        let mut time_series = Vec::new();
+        let mut end = self.simplec(&mut flow, stop, &mut record, &mut best, &mut observe);
+        for (from, to) in [
+            ("SIMPLEC", "pseudo-transient continuation"),
+            ("pseudo-transient continuation", "time-accurate PIMPLE"),
+        ] {
+            let (iteration, reason) = match &end {
+                PhaseEnd::Converged(_) => break,
+                PhaseEnd::Exhausted => (record.history.len(), "ran out of iterations".to_string()),
+                PhaseEnd::Stalled(it) => (*it, "stalled".to_string()),
+                PhaseEnd::Diverging(it, why) => (*it, why.clone()),
+            };
+            let restarted_from = if matches!(end, PhaseEnd::Diverging(..)) {
+                self.restore(&best, &mut flow);
+                best.iteration
+            } else {
+                iteration
+            };
+            self.previous = None;
+            self.grad_u = None;
+            fallbacks.push(Fallback {
+                iteration,
+                from: from.to_string(),
+                reason,
+                restarted_from,
+                to: to.to_string(),
+            });
+            record.monitor = IntegralMonitor::new(1, stop.settle_window, stop.integral_tolerance);
+            if to == "time-accurate PIMPLE" {
+                let controls = TimeControls::for_flow(self, &flow);
+                let first = record.history.len() + 1;
+                let t = self.solve_transient(flow.clone(), &controls, first, &mut observe)?;
+                record.history.extend(t.history);
+                record.samples.extend(t.samples);
+                flow = t.mean_flow;
+                end = if t.average.settled {
+                    PhaseEnd::Converged(Convergence::TimeAveraged)
+                } else {
+                    PhaseEnd::Exhausted
+                };
+                time_average = Some(t.average);
+                time_series = t.time_series;
+            } else {
+                // A SIMPLEC that was still converging when its budget ran out goes on at the
+                // Courant number of its own relaxation (alpha = Co / (1 + Co)); one that stalled or
+                // diverged starts over at the safe start.
+                let alpha = self.settings.relax_u;
+                let courant_start = match end {
+                    PhaseEnd::Exhausted => {
+                        (alpha / (1.0 - alpha)).clamp(COURANT_START, COURANT_MAX)
+                    }
+                    _ => COURANT_START,
+                };
+                end = self.pseudo_transient(
+                    &mut flow,
+                    stop,
+                    &mut record,
+                    &mut best,
+                    &mut observe,
+                    courant_start,
+                );
+            }
+        }
+        let convergence = match end {
+            PhaseEnd::Converged(c) => c,
+            _ => Convergence::NotConverged,
+        };
+        if let Some(ke) = &self.turbulence {
+            if time_average.is_none() {
+                flow.k = Some(ke.k.clone());
+            }
+        }
+        if let Some(r) = self.reference_cell {
+            let p_ref = flow.p.internal[r];
+            flow.p.internal.iter_mut().for_each(|p| *p -= p_ref);
+            flow.p.update_boundary(&self.mesh);
+        }
+        Ok(Solution {
+            flow,
+            history: record.history,
+            samples: record.samples,
+            converged: convergence != Convergence::NotConverged,
+            convergence,
+            integral_variation: record.monitor.variation(),
+            fallbacks,
+            time_average,
+            time_series,
+        })
+    }
+
+    /// SIMPLEC with the settings' relaxation until `stop` is met, the budget is spent, or the
+    /// watch sees a divergence or a stall.
+    fn simplec(
+        &mut self,
+        flow: &mut Flow,
+        stop: &StopCriterion,
+        record: &mut Record,
+        best: &mut Snapshot,
+        observe: &mut impl FnMut(&Residuals),
+    ) -> PhaseEnd {
+        let first = record.history.len() + 1;
+        let mut watch = Watch::new(*stop, first);
+        for it in first..first + stop.max_iterations {
+            let r = match self.relaxed_iteration(flow, it) {
+                Ok(r) => r,
+                Err(e) => return PhaseEnd::Diverging(it, e.to_string()),
+            };
+            if let Some(end) = self.record(flow, &r, stop, record, observe) {
+                return end;
+            }
+            match watch.observe(&r) {
+                Trend::Diverging => return PhaseEnd::Diverging(it, "diverging".to_string()),
+                Trend::Stalled => return PhaseEnd::Stalled(it),
+                Trend::Improving => {}
+            }
+            self.keep_best(&watch, it, flow, best);
+        }
+        PhaseEnd::Exhausted
+    }
+
+    /// Pseudo-transient continuation until `stop` is met or the budget is spent. The local
+    /// Courant number grows with the square root of the fall of the best residual (switched
+    /// evolution relaxation on the best, not the latest, residual: a residual that oscillates
+    /// does not pump the step up); a divergence sends it back to the best state and a stall goes
+    /// on from the current one, both with the Courant numbers halved, at most `BACK_OFFS` times.
+    fn pseudo_transient(
+        &mut self,
+        flow: &mut Flow,
+        stop: &StopCriterion,
+        record: &mut Record,
+        best: &mut Snapshot,
+        observe: &mut impl FnMut(&Residuals),
+        courant_start: f64,
+    ) -> PhaseEnd {
+        let first = record.history.len() + 1;
+        let mut watch = Watch::new(*stop, first);
+        let (mut start, mut cap) = (courant_start, COURANT_MAX);
+        let mut courant = start;
+        let mut reference: Option<f64> = None;
+        let mut back_offs = 0;
+        for it in first..first + stop.max_iterations {
+            let relax_turbulence = self.settings.relax_turbulence_at(it + 1 - first);
+            let inertia = Inertia::PseudoTime { courant };
+            let trend = match self.iterate(flow, it, inertia, relax_turbulence) {
+                Ok(r) => {
+                    if let Some(end) = self.record(flow, &r, stop, record, observe) {
+                        return end;
+                    }
+                    let trend = watch.observe(&r);
+                    self.keep_best(&watch, it, flow, best);
+                    trend
+                }
+                Err(_) => Trend::Diverging,
+            };
+            if trend != Trend::Improving {
+                if back_offs == BACK_OFFS {
+                    return match trend {
+                        Trend::Stalled => PhaseEnd::Stalled(it),
+                        _ => PhaseEnd::Diverging(it, "diverging".to_string()),
+                    };
+                }
+                back_offs += 1;
+                if trend == Trend::Diverging {
+                    self.restore(best, flow);
+                }
+                self.previous = None;
+                self.grad_u = None;
+                start *= 0.5;
+                cap = (0.5 * cap).max(start);
+                courant = start;
+                reference = None;
+                watch = Watch::new(*stop, it + 1);
+                continue;
+            }
+            let r0 = *reference.get_or_insert(watch.best_residual());
+            courant = (start * (r0 / watch.best_residual()).sqrt()).clamp(start, cap);
+        }
+        PhaseEnd::Exhausted
+    }
+
+    /// Records iteration `r` (residuals, the integrals' sample); `Some` when `stop` is met.
+    fn record(
+        &self,
+        flow: &Flow,
+        r: &Residuals,
+        stop: &StopCriterion,
+        record: &mut Record,
+        observe: &mut impl FnMut(&Residuals),
+    ) -> Option<PhaseEnd> {
+        observe(r);
+        record.history.push(*r);
+        let seconds = record.start.elapsed().as_secs_f64();
+        let rho = self.fluid.density_kg_m3;
+        let sample = Sample::of(&self.mesh, flow, rho, &self.mu_face, r.iteration, seconds);
+        record.samples.push(sample);
+        if r.max() < stop.tolerance {
+            return Some(PhaseEnd::Converged(Convergence::Residuals));
+        }
+        record
+            .monitor
+            .push(r.iteration, [sample.dp_total_pa, sample.force_z_n]);
+        let others = r.u_z.max(r.u_r).max(r.k).max(r.epsilon);
+        if others < stop.plateau_tolerance
+            && r.continuity < stop.plateau_continuity
+            && record.monitor.settled()
+        {
+            return Some(PhaseEnd::Converged(Convergence::Integrals));
+        }
+        None
+    }
+
+    /// Saves the state of iteration `it` when it is the best so far and the last save is old.
+    fn keep_best(&self, watch: &Watch, it: usize, flow: &Flow, best: &mut Snapshot) {
+        if watch.best_iteration() == it && it >= best.iteration + SNAPSHOT_EVERY {
+            *best = self.snapshot(it, flow);
+        }
+    }
+
+    fn snapshot(&self, iteration: usize, flow: &Flow) -> Snapshot {
+        Snapshot {
+            iteration,
+            flow: flow.clone(),
+            turbulence: self.turbulence.as_ref().map(|ke| ke.state()),
+            mu_cell: self.mu_cell.clone(),
+            mu_face: self.mu_face.clone(),
+        }
+    }
+
+    fn restore(&mut self, s: &Snapshot, flow: &mut Flow) {
+        *flow = s.flow.clone();
+        if let (Some(ke), Some(state)) = (self.turbulence.as_mut(), &s.turbulence) {
+            ke.restore(state);
+        }
+        self.mu_cell.clone_from(&s.mu_cell);
+        self.mu_face.clone_from(&s.mu_face);
+    }
+}

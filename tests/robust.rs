@@ -1,0 +1,138 @@
+//! Ports the solver was not tuned on, where SIMPLEC alone gives no answer: the solver says what
+//! kind of answer it gives, and no limit cycle passes as converged.
+
+use portdamp::case::Case;
+use portdamp::pipeline;
+use solver::monitor::{Convergence, IntegralMonitor, Sample};
+
+/// A 45-degree diffuser exit into a thin reservoir gap with the open pressure outlet, at Re_port
+/// 45 000: SIMPLEC's iterates flip between two states on alternate iterations.
+const DIFFUSER: &str = r#"
+name = "diffuser45"
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[geometry]
+kind = "port"
+reservoir_diameter = 0.100
+port_diameter = 0.030
+port_length = 0.12
+upstream_length = 0.01
+downstream_length = 0.01
+inlet = "sudden"
+outlet = { cone_half_angle_deg = 45, mouth_diameter = 0.080 }
+[flow]
+model = "k-epsilon"
+velocity = 0.15
+ends = "open"
+"#;
+
+#[test]
+fn a_flip_flopping_diffuser_is_not_called_converged_and_gets_a_time_averaged_answer() {
+    let case = Case::from_toml(DIFFUSER).unwrap();
+    let v = 0.15;
+    // SIMPLEC alone, 1000 iterations: dp_total of every iteration.
+    let (mut s, _) = pipeline::build_solver(&case, v).unwrap();
+    let mut flow = pipeline::starting_flow(&case, &mut s, v).unwrap();
+    let rho = case.fluid.density_kg_m3;
+    let mut dp = Vec::new();
+    for it in 1..=1000 {
+        s.relaxed_iteration(&mut flow, it).unwrap();
+        dp.push(Sample::of(&s.mesh, &flow, rho, s.mu_face(), it, 0.0).dp_total_pa);
+    }
+    // A period-2 limit cycle: neighbours far apart, every other iterate close.
+    let tail = &dp[dp.len() - 100..];
+    let (mut jump, mut same) = (0.0f64, 0.0f64);
+    for i in 2..tail.len() {
+        jump = jump.max((tail[i] - tail[i - 1]).abs() / tail[i].abs());
+        same = same.max((tail[i] - tail[i - 2]).abs() / tail[i].abs());
+    }
+    assert!(
+        jump > 10.0 * same,
+        "flip {jump:.3e}, every other {same:.3e}"
+    );
+    // Sampled every 10th iteration the cycle hides; sampled every iteration it shows.
+    let mut tenth = IntegralMonitor::new(10, 300, 1e-3);
+    let mut every = IntegralMonitor::new(1, 300, 1e-3);
+    for (i, d) in dp.iter().enumerate() {
+        let it = i + 1;
+        if tenth.due(it) {
+            tenth.push(it, [*d, 1.0]);
+        }
+        every.push(it, [*d, 1.0]);
+    }
+    let (seen_tenth, seen_every) = (tenth.variation().unwrap(), every.variation().unwrap());
+    assert!(
+        seen_every > 10.0 * seen_tenth,
+        "{seen_every} against {seen_tenth}"
+    );
+    assert!(!every.settled());
+    // The solver's own answer: not steady, but time-averaged, after both steady algorithms said
+    // why they gave up; its mean lies between the two states SIMPLEC flips between.
+    let solved = pipeline::solve(&case, v, |_| {}).unwrap().summary;
+    assert_eq!(solved.convergence, Convergence::TimeAveraged);
+    let kinds: Vec<&str> = solved.fallbacks.iter().map(|f| f.from.as_str()).collect();
+    assert_eq!(kinds, ["SIMPLEC", "pseudo-transient continuation"]);
+    let t = solved.time_average.expect("time statistics");
+    let (lo, hi) = tail[tail.len() - 2..]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, d| {
+            (a.0.min(*d), a.1.max(*d))
+        });
+    assert!(
+        lo < t.dp_total_pa.mean && t.dp_total_pa.mean < hi,
+        "mean {} outside the flip-flop's {lo}..{hi}",
+        t.dp_total_pa.mean
+    );
+    assert!(t.dp_total_pa.min <= t.dp_total_pa.mean && t.dp_total_pa.mean <= t.dp_total_pa.max);
+    assert!(solved
+        .dp_total_amplitude_pa
+        .is_some_and(|a| a.is_finite() && a >= 0.0));
+}
+
+/// The plain sudden port of issue 16 (D 60 / d 20 mm), reversed at 0.2 m/s (Re_port 36 000).
+fn plain_sudden(ends: &str) -> String {
+    format!(
+        r#"
+name = "plain-sudden"
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[geometry]
+kind = "port"
+reservoir_diameter = 0.060
+port_diameter = 0.020
+port_length = 0.100
+upstream_length = 0.0027
+downstream_length = 0.0027
+inlet = "sudden"
+outlet = "sudden"
+[flow]
+model = "k-epsilon"
+velocity = -0.2
+ends = "{ends}"
+"#
+    )
+}
+
+#[test]
+fn reverse_flow_through_a_plain_sudden_port_converges_with_both_ends() {
+    // Steady answers (by residuals or settled integrals), losses along the flow (negative
+    // dp_total and force on the +z axis for flow along -z), positive damping, mass balanced.
+    for ends in ["open", "closed"] {
+        let case = Case::from_toml(&plain_sudden(ends)).unwrap();
+        let s = pipeline::solve(&case, -0.2, |_| {}).unwrap().summary;
+        assert!(
+            matches!(
+                s.convergence,
+                Convergence::Residuals | Convergence::Integrals
+            ),
+            "{ends}: {:?} after {}",
+            s.convergence,
+            s.iterations
+        );
+        assert!(s.dp_total_pa < 0.0 && s.force_z_n < 0.0, "{ends}: {s:?}");
+        assert!(s.damping_n_s_m > 0.0);
+        assert!(s.max_mass_imbalance < 1e-6);
+    }
+}
