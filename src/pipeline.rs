@@ -133,9 +133,10 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
                     },
                     turbulence,
                 }),
-                (PatchKind::Outlet, EndsKind::Open) => {
-                    Box::new(PressureOutlet { pressure_pa: 0.0 })
-                }
+                (PatchKind::Outlet, EndsKind::Open) => Box::new(PressureOutlet {
+                    pressure_pa: 0.0,
+                    backflow_turbulence: turbulence,
+                }),
                 (PatchKind::Sleeve, _) => Box::new(Wall {
                     velocity_m_s: [if case.flow.sleeve_moving { u } else { 0.0 }, 0.0],
                 }),

@@ -136,3 +136,37 @@ fn reverse_flow_through_a_plain_sudden_port_converges_with_both_ends() {
         assert!(s.max_mass_imbalance < 1e-6);
     }
 }
+
+#[test]
+fn backflow_through_the_open_outlet_enters_at_rest_with_the_inlet_turbulence() {
+    // The seed conical port with the open outlet: the exit cone's jet reaches the outlet plane
+    // and fluid re-enters beside it. On those faces the incoming fluid is at rest and carries the
+    // inlet's k and epsilon (OpenFOAM's inletOutlet, as the exported simpleFoam case has it);
+    // where the flow leaves, the face values are the owner cells' (zero gradient).
+    let text = portdamp::cases::EMBEDDED
+        .iter()
+        .find(|(f, _)| f.contains("conical"))
+        .unwrap()
+        .1
+        .replace("ends = \"closed\"", "ends = \"open\"");
+    let case = Case::from_toml(&text).unwrap();
+    let solved = pipeline::solve(&case, 0.05, |_| {}).unwrap();
+    let (m, f) = (&solved.solver.mesh, &solved.solution.flow);
+    let ke = solved.solver.turbulence.as_ref().unwrap();
+    let [k_in, eps_in] = pipeline::inlet_turbulence_of(&case, 0.05);
+    let ni = m.n_internal();
+    let outlet = m.mesh.patch(geometry::PatchKind::Outlet).unwrap();
+    let mut backflow = 0;
+    for face in outlet.faces() {
+        let (b, o) = (face - ni, m.mesh.owner[face]);
+        if f.phi[face] < 0.0 {
+            backflow += 1;
+            assert_eq!([f.u[0].boundary[b], f.u[1].boundary[b]], [0.0, 0.0]);
+            assert_eq!([ke.k.boundary[b], ke.epsilon.boundary[b]], [k_in, eps_in]);
+        } else {
+            assert_eq!(f.u[0].boundary[b], f.u[0].internal[o]);
+            assert_eq!(ke.k.boundary[b], ke.k.internal[o]);
+        }
+    }
+    assert!(backflow > 0, "no backflow face: the check would be empty");
+}

@@ -8,7 +8,7 @@
 //! relaxation or a pseudo time step. A residual or a field that turns non-finite or exceeds the
 //! limit stops the iteration with [`SolverError::Diverged`], naming the iteration and the equation.
 
-use crate::boundary::{BoundarySet, Condition, PatchCondition};
+use crate::boundary::{Backflow, BoundarySet, Condition, PatchCondition};
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::flow::{Flow, Residuals};
@@ -37,6 +37,9 @@ pub struct SimpleSolver {
     /// Cell where p' = 0 when no boundary fixes the pressure level.
     pub reference_cell: Option<usize>,
     pub(crate) pressure_driven: Vec<bool>,
+    /// Pressure-driven boundary faces with backflow conditions: (boundary index, the outflow
+    /// conditions on (u_z, u_r) and (k, epsilon), the backflow's).
+    backflow: Vec<(usize, [Condition; 2], [Condition; 2], Backflow)>,
     pub(crate) mu_face: Vec<f64>,
     pub(crate) mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
@@ -79,6 +82,16 @@ impl SimpleSolver {
                 key(a).total_cmp(&key(b))
             })
         };
+        let ni = mesh.n_internal();
+        let mut backflow = Vec::new();
+        for (patch, cond) in mesh.mesh.patches.iter().zip(&boundaries.patches) {
+            if let (Some(back), true) = (cond.backflow(), cond.pressure().is_fixed()) {
+                for f in patch.faces() {
+                    let outflow_u = cond.velocity(mesh.mesh.face_centre[f]);
+                    backflow.push((f - ni, outflow_u, cond.turbulence(), back));
+                }
+            }
+        }
         let mu = fluid.viscosity_pa_s;
         let n_faces = mesh.mesh.n_faces();
         let n_cells = mesh.n_cells();
@@ -92,6 +105,7 @@ impl SimpleSolver {
             boundaries,
             reference_cell,
             pressure_driven,
+            backflow,
             mu_face: vec![mu; n_faces],
             mu_cell: vec![mu; n_cells],
             momentum_solver,
@@ -296,6 +310,7 @@ impl SimpleSolver {
         iteration: usize,
         inertia: Inertia,
     ) -> Result<[f64; 2], SolverError> {
+        self.apply_backflow(flow);
         let mesh = &self.mesh;
         let grad_p = green_gauss(mesh, &flow.p);
         let grad_u = match self.grad_u.take() {
@@ -337,6 +352,36 @@ impl SimpleSolver {
         }
         self.grad_p = Some(grad_p);
         Ok(res)
+    }
+
+    /// Sets each pressure-driven face with backflow conditions to them while its flux enters the
+    /// domain, and back to the outflow conditions while it leaves.
+    fn apply_backflow(&mut self, flow: &mut Flow) {
+        if self.backflow.is_empty() {
+            return;
+        }
+        let ni = self.mesh.n_internal();
+        for &(b, outflow_u, outflow_t, back) in &self.backflow {
+            let (u, t) = if flow.phi[ni + b] < 0.0 {
+                (back.velocity, back.turbulence)
+            } else {
+                (outflow_u, outflow_t)
+            };
+            for c in [Z, R] {
+                flow.u[c].conditions[b] = u[c];
+            }
+            if let Some(ke) = self.turbulence.as_mut() {
+                ke.k.conditions[b] = t[0];
+                ke.epsilon.conditions[b] = t[1];
+            }
+        }
+        for c in [Z, R] {
+            flow.u[c].update_boundary(&self.mesh);
+        }
+        if let Some(ke) = self.turbulence.as_mut() {
+            ke.k.update_boundary(&self.mesh);
+            ke.epsilon.update_boundary(&self.mesh);
+        }
     }
 
     /// The pressure corrector (OpenFOAM's `pEqn.H`): Rhie-Chow fluxes of the predicted velocity,

@@ -5,7 +5,9 @@
 //! coefficients (OpenFOAM's `valueInternalCoeffs`/`valueBoundaryCoeffs` and
 //! `gradientInternalCoeffs`/`gradientBoundaryCoeffs`) are all the discretisation ever sees.
 //! Whether a boundary face's mass flux is fixed (by the velocity) or driven by the pressure
-//! follows from the pressure condition: a fixed pressure lets the flux float.
+//! follows from the pressure condition: a fixed pressure lets the flux float. Where such a flux
+//! turns inwards (a jet's backflow at an open outlet), a [`Backflow`] may replace the face's
+//! conditions while it does.
 
 mod axis;
 mod inlet;
@@ -72,6 +74,20 @@ pub trait PatchCondition: std::fmt::Debug + Send + Sync {
     fn wall_velocity(&self) -> Option<[f64; 2]> {
         None
     }
+    /// Where the flux floats with a fixed pressure and turns into the domain, the conditions that
+    /// replace those above on such a face (OpenFOAM's `inletOutlet`); `None` keeps them.
+    fn backflow(&self) -> Option<Backflow> {
+        None
+    }
+}
+
+/// The conditions of a pressure-driven face while flow enters through it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Backflow {
+    /// On (u_z, u_r).
+    pub velocity: [Condition; 2],
+    /// On (k, epsilon).
+    pub turbulence: [Condition; 2],
 }
 
 /// One condition per mesh patch, in mesh patch order.

@@ -1,13 +1,18 @@
-//! Pressure outlet: fixed static pressure, zero-gradient velocity, k and epsilon; the face mass
-//! flux floats with the pressure field.
+//! Pressure outlet: fixed static pressure; the face mass flux floats with the pressure field.
+//! Where it leaves, velocity, k and epsilon are zero-gradient; where it enters (backflow), the
+//! incoming fluid is at rest and carries the given k and epsilon (OpenFOAM's `inletOutlet` with
+//! `inletValue` (0 0 0) for U and the inlet's values for k and epsilon): zero-gradient inflow
+//! would feed a cell's own momentum back into it.
 
-use super::{Condition, PatchCondition};
+use super::{Backflow, Condition, PatchCondition};
 
 /// A fixed static pressure `pressure_pa` (gauge, Pa).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PressureOutlet {
     /// Static pressure on the plane, Pa.
     pub pressure_pa: f64,
+    /// `[k, epsilon]` of fluid that enters through the plane, m^2/s^2 and m^2/s^3.
+    pub backflow_turbulence: [f64; 2],
 }
 
 impl PatchCondition for PressureOutlet {
@@ -19,5 +24,12 @@ impl PatchCondition for PressureOutlet {
     }
     fn pressure(&self) -> Condition {
         Condition::FixedValue(self.pressure_pa)
+    }
+    fn backflow(&self) -> Option<Backflow> {
+        let [k, epsilon] = self.backflow_turbulence;
+        Some(Backflow {
+            velocity: [Condition::FixedValue(0.0), Condition::FixedValue(0.0)],
+            turbulence: [Condition::FixedValue(k), Condition::FixedValue(epsilon)],
+        })
     }
 }
