@@ -170,3 +170,41 @@ fn backflow_through_the_open_outlet_enters_at_rest_with_the_inlet_turbulence() {
     }
     assert!(backflow > 0, "no backflow face: the check would be empty");
 }
+
+#[test]
+fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
+    // A 45-degree diffuser exit from a narrow throat ((d/D)^2 = 0.0625, Re_port 1e5) into a 20 mm
+    // gap with the pressure outlet: no steady state (the build before issue 16 diverged here).
+    // The answer is a time mean over whole periods of a genuinely periodic dp_total: a dominant
+    // frequency, at least the three periods a block needs, and a range around the mean.
+    let text = DIFFUSER
+        .replace("port_diameter = 0.030", "port_diameter = 0.025")
+        .replace("upstream_length = 0.01", "upstream_length = 0.02")
+        .replace("downstream_length = 0.01", "downstream_length = 0.02")
+        .replace("velocity = 0.15", "velocity = 0.25");
+    let case = Case::from_toml(&text).unwrap();
+    let s = pipeline::solve(&case, 0.25, |_| {}).unwrap().summary;
+    assert_eq!(
+        s.convergence,
+        Convergence::TimeAveraged,
+        "{:?}",
+        s.fallbacks
+    );
+    let t = s.time_average.expect("time statistics");
+    let f = t
+        .dominant_frequency_hz
+        .expect("a periodic flow has a frequency");
+    assert!(f.is_finite() && f > 0.0);
+    assert!(t.periods >= 3, "{} periods", t.periods);
+    let dp = t.dp_total_pa;
+    assert!(
+        dp.min < dp.mean && dp.mean < dp.max && dp.amplitude() > 1e-3 * dp.mean,
+        "{dp:?}"
+    );
+    // The period fits the simulated block: at least three periods in the last 400 steps.
+    assert!(
+        3.0 / f <= 400.0 * t.dt_s * (1.0 + 1e-9),
+        "f {f} Hz, dt {} s",
+        t.dt_s
+    );
+}
