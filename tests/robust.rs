@@ -208,3 +208,46 @@ fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
         t.dt_s
     );
 }
+
+#[test]
+fn thin_gaps_behind_a_long_shallow_entry_cone_converge_from_the_default_start() {
+    // A narrow throat ((d/D)^2 = 0.04) behind a 10-degree, 170 mm entry cone with a sudden exit,
+    // gaps of 2 % of D, k-epsilon at Re_port 3000 and 8000, both ends: the kind of port that
+    // diverged in the p equation when issue 16 was filed. From the potential-flow start SIMPLEC
+    // answers by itself (no fallback), with a loss along the flow and mass balanced.
+    for re in [3000.0, 8000.0] {
+        for ends in ["open", "closed"] {
+            let v = re * 1e-6 / 0.02 * (0.02f64 / 0.1).powi(2);
+            let text = format!(
+                r#"
+name = "shallow-entry"
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[geometry]
+kind = "port"
+reservoir_diameter = 0.100
+port_diameter = 0.020
+port_length = 0.20
+upstream_length = 0.002
+downstream_length = 0.002
+inlet = {{ cone_half_angle_deg = 10, mouth_diameter = 0.080 }}
+outlet = "sudden"
+[flow]
+model = "k-epsilon"
+velocity = {v}
+ends = "{ends}"
+"#
+            );
+            let case = Case::from_toml(&text).unwrap();
+            let s = pipeline::solve(&case, v, |_| {}).unwrap().summary;
+            assert!(
+                s.fallbacks.is_empty() && s.converged,
+                "Re {re} {ends}: {:?} {:?}",
+                s.convergence,
+                s.fallbacks
+            );
+            assert!(s.dp_total_pa > 0.0 && s.max_mass_imbalance < 1e-6, "{s:?}");
+        }
+    }
+}
