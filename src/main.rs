@@ -94,8 +94,9 @@ enum Command {
         /// Battery seed.
         #[arg(long, default_value_t = portdamp::validate::battery::SEED)]
         seed: u64,
-        /// Battery ports.
-        #[arg(long, default_value_t = portdamp::validate::battery::PORTS)]
+        /// Battery ports (at least 1).
+        #[arg(long, default_value_t = portdamp::validate::battery::PORTS,
+              value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
         ports: usize,
         /// Output directory.
         #[arg(long, default_value = "out")]

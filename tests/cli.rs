@@ -304,3 +304,24 @@ fn laminar_port_solve_writes_summary_and_fields() {
         .windows(2)
         .all(|w| w[1][0] == w[0][0] + 1.0 && w[1][1] >= w[0][1]));
 }
+
+#[test]
+fn a_battery_of_no_ports_is_refused() {
+    // An empty battery would pass with nothing checked.
+    let out = scratch("battery0").join("out");
+    let o = Command::new(BIN)
+        .args([
+            "validate",
+            "--battery",
+            "--ports",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--ports") && err.contains("'0'"), "{err}");
+    assert!(!out.join("battery.json").exists());
+}
