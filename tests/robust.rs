@@ -5,31 +5,30 @@ use portdamp::case::Case;
 use portdamp::pipeline;
 use solver::monitor::{Convergence, IntegralMonitor, Sample};
 
+/// A k-epsilon port case in water: `geometry` holds the `[geometry]` keys after `kind`, `flow`
+/// the `[flow]` keys after `model`, one per line.
+fn water_port(name: &str, geometry: &str, flow: &str) -> String {
+    format!(
+        "name = \"{name}\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n\
+         [geometry]\nkind = \"port\"\n{geometry}[flow]\nmodel = \"k-epsilon\"\n{flow}"
+    )
+}
+
 /// A 45-degree diffuser exit into a thin reservoir gap with the open pressure outlet, at Re_port
 /// 45 000: SIMPLEC's iterates flip between two states on alternate iterations.
-const DIFFUSER: &str = r#"
-name = "diffuser45"
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[geometry]
-kind = "port"
-reservoir_diameter = 0.100
-port_diameter = 0.030
-port_length = 0.12
-upstream_length = 0.01
-downstream_length = 0.01
-inlet = "sudden"
-outlet = { cone_half_angle_deg = 45, mouth_diameter = 0.080 }
-[flow]
-model = "k-epsilon"
-velocity = 0.15
-ends = "open"
-"#;
+fn diffuser() -> String {
+    water_port(
+        "diffuser45",
+        "reservoir_diameter = 0.100\nport_diameter = 0.030\nport_length = 0.12\n\
+         upstream_length = 0.01\ndownstream_length = 0.01\ninlet = \"sudden\"\n\
+         outlet = { cone_half_angle_deg = 45, mouth_diameter = 0.080 }\n",
+        "velocity = 0.15\nends = \"open\"\n",
+    )
+}
 
 #[test]
 fn a_flip_flopping_diffuser_is_not_called_converged_and_gets_a_time_averaged_answer() {
-    let case = Case::from_toml(DIFFUSER).unwrap();
+    let case = Case::from_toml(&diffuser()).unwrap();
     let v = 0.15;
     // SIMPLEC alone, 1000 iterations: dp_total of every iteration.
     let (mut s, _) = pipeline::build_solver(&case, v).unwrap();
@@ -92,26 +91,12 @@ fn a_flip_flopping_diffuser_is_not_called_converged_and_gets_a_time_averaged_ans
 
 /// The plain sudden port of issue 16 (D 60 / d 20 mm), reversed at 0.2 m/s (Re_port 36 000).
 fn plain_sudden(ends: &str) -> String {
-    format!(
-        r#"
-name = "plain-sudden"
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[geometry]
-kind = "port"
-reservoir_diameter = 0.060
-port_diameter = 0.020
-port_length = 0.100
-upstream_length = 0.0027
-downstream_length = 0.0027
-inlet = "sudden"
-outlet = "sudden"
-[flow]
-model = "k-epsilon"
-velocity = -0.2
-ends = "{ends}"
-"#
+    water_port(
+        "plain-sudden",
+        "reservoir_diameter = 0.060\nport_diameter = 0.020\nport_length = 0.100\n\
+         upstream_length = 0.0027\ndownstream_length = 0.0027\ninlet = \"sudden\"\n\
+         outlet = \"sudden\"\n",
+        &format!("velocity = -0.2\nends = \"{ends}\"\n"),
     )
 }
 
@@ -177,7 +162,7 @@ fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
     // gap with the pressure outlet: no steady state (the build before issue 16 diverged here).
     // The answer is a time mean over whole periods of a genuinely periodic dp_total: a dominant
     // frequency, at least the three periods a block needs, and a range around the mean.
-    let text = DIFFUSER
+    let text = diffuser()
         .replace("port_diameter = 0.030", "port_diameter = 0.025")
         .replace("upstream_length = 0.01", "upstream_length = 0.02")
         .replace("downstream_length = 0.01", "downstream_length = 0.02")
@@ -218,26 +203,12 @@ fn thin_gaps_behind_a_long_shallow_entry_cone_converge_from_the_default_start() 
     for re in [3000.0, 8000.0] {
         for ends in ["open", "closed"] {
             let v = re * 1e-6 / 0.02 * (0.02f64 / 0.1).powi(2);
-            let text = format!(
-                r#"
-name = "shallow-entry"
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[geometry]
-kind = "port"
-reservoir_diameter = 0.100
-port_diameter = 0.020
-port_length = 0.20
-upstream_length = 0.002
-downstream_length = 0.002
-inlet = {{ cone_half_angle_deg = 10, mouth_diameter = 0.080 }}
-outlet = "sudden"
-[flow]
-model = "k-epsilon"
-velocity = {v}
-ends = "{ends}"
-"#
+            let text = water_port(
+                "shallow-entry",
+                "reservoir_diameter = 0.100\nport_diameter = 0.020\nport_length = 0.20\n\
+                 upstream_length = 0.002\ndownstream_length = 0.002\n\
+                 inlet = { cone_half_angle_deg = 10, mouth_diameter = 0.080 }\noutlet = \"sudden\"\n",
+                &format!("velocity = {v}\nends = \"{ends}\"\n"),
             );
             let case = Case::from_toml(&text).unwrap();
             let s = pipeline::solve(&case, v, |_| {}).unwrap().summary;

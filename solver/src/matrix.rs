@@ -75,12 +75,7 @@ impl FvMatrix {
 
     /// `H(x)_P = b_P - sum_N a_N x_N` (per cell, without the diagonal).
     pub fn h_operator(&self, mesh: &FvMesh, x: &[f64]) -> Vec<f64> {
-        let mut h = self.source.clone();
-        for (f, p, n) in mesh.internal_faces() {
-            h[p] -= self.upper[f] * x[n];
-            h[n] -= self.lower[f] * x[p];
-        }
-        h
+        self.ldu().h_operator(mesh, x)
     }
 
     /// `sum_N |a_N|` per row, for SIMPLEC's consistent coefficient.
@@ -122,6 +117,16 @@ pub struct Ldu<'a> {
 }
 
 impl Ldu<'_> {
+    /// `H(x)_P = b_P - sum_N a_N x_N` (per cell, without the diagonal).
+    pub fn h_operator(&self, mesh: &FvMesh, x: &[f64]) -> Vec<f64> {
+        let mut h = self.source.to_vec();
+        for (f, p, n) in mesh.internal_faces() {
+            h[p] -= self.upper[f] * x[n];
+            h[n] -= self.lower[f] * x[p];
+        }
+        h
+    }
+
     /// `A x` into `out`.
     pub fn multiply(&self, mesh: &FvMesh, x: &[f64], out: &mut [f64]) {
         for (o, (d, xi)) in out.iter_mut().zip(self.diag.iter().zip(x)) {

@@ -47,7 +47,7 @@ pub struct SimpleSolver {
     /// The momentum predictor of the last iteration.
     pub u_eqn: UEqn,
     pub(crate) correction_matrix: FvMatrix,
-    pub(crate) inlet_flux: f64,
+    inlet_flux: f64,
     pub(crate) previous: Option<(Vec<f64>, Vec<f64>)>,
     /// Cell gradients of the velocity the last iteration left (k-epsilon reads them, and the next
     /// iteration's momentum equations): reset with `previous` when a solve starts.
@@ -228,7 +228,7 @@ impl SimpleSolver {
     }
 
     /// Magnitude of the mass flux through the inlet patch, kg/s per radian.
-    pub(crate) fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
+    fn inlet_mass_flux(&self, flow: &Flow) -> f64 {
         let g = &self.mesh.mesh;
         let inlet: f64 = g
             .patch(PatchKind::Inlet)
@@ -254,23 +254,26 @@ impl SimpleSolver {
     ) -> Result<Residuals, SolverError> {
         let [u_z, u_r] = self.momentum_predictor(flow, iteration, inertia)?;
         let continuity = self.pressure_corrector(flow, iteration)?;
+        // A time step's rho V / dt, for k and epsilon as for the momentum (steady: none).
+        let rate: Vec<f64> = match inertia {
+            Inertia::Transient { dt_s, levels, .. } if levels.turbulence.is_some() => {
+                let rho = self.fluid.density_kg_m3;
+                let volume = &self.mesh.mesh.cell_volume;
+                volume.iter().map(|v| rho * v / dt_s).collect()
+            }
+            _ => Vec::new(),
+        };
         let time = match inertia {
-            Inertia::Transient { scheme, levels, .. } => levels.turbulence.as_ref().map(|t| {
-                (
+            Inertia::Transient { scheme, levels, .. } => {
+                levels.turbulence.as_ref().map(|t| TurbulenceTime {
+                    rate: &rate,
                     scheme,
-                    [&t[0][0][..], &t[1][0][..]],
-                    [&t[0][1][..], &t[1][1][..]],
-                )
-            }),
+                    k: [&t[0][0][..], &t[1][0][..]],
+                    epsilon: [&t[0][1][..], &t[1][1][..]],
+                })
+            }
             _ => None,
         };
-        let rate = self.u_eqn.time_rate().to_vec();
-        let time = time.map(|(scheme, k, epsilon)| TurbulenceTime {
-            rate: &rate,
-            scheme,
-            k,
-            epsilon,
-        });
         let [k, epsilon] = self.correct_turbulence(flow, iteration, relax_turbulence, time)?;
         if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
             return Err(SolverError::Diverged {

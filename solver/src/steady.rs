@@ -58,6 +58,25 @@ pub struct Fallback {
     pub to: String,
 }
 
+/// The algorithms of the steady loop, in the order it tries them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Algorithm {
+    Simplec,
+    PseudoTransient,
+    TimeAccurate,
+}
+
+impl Algorithm {
+    /// The name `fallbacks` and the notes give it.
+    fn name(self) -> &'static str {
+        match self {
+            Algorithm::Simplec => "SIMPLEC",
+            Algorithm::PseudoTransient => "pseudo-transient continuation",
+            Algorithm::TimeAccurate => "time-accurate PIMPLE",
+        }
+    }
+}
+
 /// Courant number pseudo-transient continuation starts at: each cell's implicit inertia equals
 /// its steady `a_P`, an effective relaxation of 1/2, where every SIMPLEC failure of the geometry
 /// battery that relaxation 0.5 was tried on converged.
@@ -133,8 +152,8 @@ impl SimpleSolver {
         let mut time_series = Vec::new();
         let mut end = self.simplec(&mut flow, stop, &mut record, &mut best, &mut observe);
         for (from, to) in [
-            ("SIMPLEC", "pseudo-transient continuation"),
-            ("pseudo-transient continuation", "time-accurate PIMPLE"),
+            (Algorithm::Simplec, Algorithm::PseudoTransient),
+            (Algorithm::PseudoTransient, Algorithm::TimeAccurate),
         ] {
             let (iteration, reason) = match &end {
                 PhaseEnd::Converged(_) => break,
@@ -152,16 +171,16 @@ impl SimpleSolver {
             self.grad_u = None;
             fallbacks.push(Fallback {
                 iteration,
-                from: from.to_string(),
+                from: from.name().to_string(),
                 reason,
                 restarted_from,
-                to: to.to_string(),
+                to: to.name().to_string(),
             });
             record.monitor = IntegralMonitor::new(1, stop.settle_window, stop.integral_tolerance);
-            if to == "time-accurate PIMPLE" {
+            if to == Algorithm::TimeAccurate {
                 let controls = TimeControls::for_flow(self, &flow);
                 let first = record.history.len() + 1;
-                let t = self.solve_transient(flow.clone(), &controls, first, &mut observe)?;
+                let t = self.solve_transient(flow, &controls, first, &mut observe)?;
                 record.history.extend(t.history);
                 record.samples.extend(t.samples);
                 flow = t.mean_flow;

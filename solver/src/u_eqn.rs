@@ -135,11 +135,6 @@ impl UEqn {
         }
     }
 
-    /// `rho V / dt` per cell of a time-accurate step; empty for a steady iteration.
-    pub fn time_rate(&self) -> &[f64] {
-        &self.time_rate
-    }
-
     /// `a_P` per cell of the axial equation, with the inertia (the radial one adds the hoop term).
     pub fn a(&self) -> &[f64] {
         &self.matrix.diag[Z]
@@ -148,14 +143,7 @@ impl UEqn {
     /// `H(u)_c = b_c - sum_N a_N u_N,c` per cell and component: what is left of the equation
     /// without its diagonal, so that the equation reads `a_P u_P = H(u)`.
     pub fn h(&self, mesh: &FvMesh, u: &[Field; 2]) -> [Vec<f64>; 2] {
-        std::array::from_fn(|c| {
-            let mut h = self.matrix.source[c].clone();
-            for (f, p, n) in mesh.internal_faces() {
-                h[p] -= self.matrix.upper[f] * u[c].internal[n];
-                h[n] -= self.matrix.lower[f] * u[c].internal[p];
-            }
-            h
-        })
+        std::array::from_fn(|c| self.matrix.component(c).h_operator(mesh, &u[c].internal))
     }
 
     /// `D = V / a_P` per cell, m^3 s/kg.
