@@ -6,6 +6,7 @@ pub mod case;
 pub mod cases;
 pub mod commands;
 pub mod frf_case;
+pub mod oscillation;
 pub mod output;
 pub mod pipeline;
 pub mod progress;

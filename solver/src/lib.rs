@@ -16,7 +16,9 @@
 //!   `a()`, `h()` and the Rhie-Chow `flux()`; [`pressure`]: the correction's kernels;
 //! - [`simple`]: the solver of one case and its named steps (momentum predictor, pressure
 //!   corrector, turbulence update); [`steady`]: the steady loop, SIMPLEC with pseudo-transient
-//!   continuation as its fallback; [`stop`] and [`monitor`]: when a loop stops;
+//!   continuation as its fallback; [`transient`]: the time loop; [`periodic`]: the time loop
+//!   under a periodic boundary drive until its cycles repeat; [`stop`] and [`monitor`]: when a
+//!   loop stops;
 //! - [`report`]: the integrals a user reads (pressure drops, port force, damping).
 //!
 //! All quantities are SI; areas and volumes are per radian of revolution, so a mass flux `phi` is
@@ -37,6 +39,7 @@ pub mod linear;
 pub mod matrix;
 pub mod momentum;
 pub mod monitor;
+pub mod periodic;
 pub mod potential;
 pub mod pressure;
 pub mod report;

@@ -151,6 +151,30 @@ pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> O
     (m > 0.0).then(|| (z_plane, pm / m))
 }
 
+/// Area-averaged mean static pressure on the internal face plane `z = const` nearest `z_m`, Pa,
+/// with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
+pub fn plane_static_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let axial = |f: usize| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12;
+    let z_plane = (0..ni)
+        .filter(|&f| axial(f))
+        .map(|f| g.face_centre[f][Z])
+        .min_by(|a, b| (a - z_m).abs().total_cmp(&(b - z_m).abs()))?;
+    let (mut pa, mut a) = (0.0, 0.0);
+    for f in (0..ni).filter(|&f| axial(f) && g.face_centre[f][Z] == z_plane) {
+        let (o, n) = (g.owner[f], g.neighbour[f]);
+        let p = mesh.interpolate(
+            f,
+            flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
+            flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
+        );
+        pa += p * g.face_area[f];
+        a += g.face_area[f];
+    }
+    (a > 0.0).then(|| (z_plane, pa / a))
+}
+
 /// Area-weighted statistics of a wall-face quantity over the faces of `kind`: (min, max, mean).
 pub fn wall_statistics(
     mesh: &FvMesh,

@@ -124,6 +124,56 @@ impl SimpleSolver {
         Ok(solver)
     }
 
+    /// Replaces the patch conditions by `patches` (one per mesh patch, each of the same kind as
+    /// before: a moving wall or a plug at its speed of a new time level) and sets the velocity
+    /// conditions, boundary values and fixed boundary fluxes of `flow` from them. The turbulence
+    /// conditions stay as they were built (a periodic drive keeps its inlet turbulence).
+    pub fn set_patches(
+        &mut self,
+        flow: &mut Flow,
+        patches: Vec<Box<dyn PatchCondition>>,
+    ) -> Result<(), SolverError> {
+        let boundaries = BoundarySet::new(&self.mesh, patches)?;
+        let mesh = &self.mesh;
+        let driven = boundaries.face_conditions(mesh, |c, _| c.pressure());
+        if driven
+            .iter()
+            .zip(&self.pressure_driven)
+            .any(|(c, &was)| c.is_fixed() != was)
+        {
+            return Err(SolverError::Setup(
+                "new patch conditions change which faces are pressure-driven".to_string(),
+            ));
+        }
+        let ni = mesh.n_internal();
+        for (b, outflow_u, _, _) in self.backflow.iter_mut() {
+            *outflow_u = boundaries
+                .of_face(mesh, ni + *b)
+                .velocity(mesh.mesh.face_centre[ni + *b]);
+        }
+        for c in [Z, R] {
+            flow.u[c].conditions = boundaries.face_conditions(mesh, |p, x| p.velocity(x)[c]);
+            flow.u[c].update_boundary(mesh);
+        }
+        let rho = self.fluid.density_kg_m3;
+        let s = &mesh.mesh.face_area_vector;
+        for (b, driven) in self.pressure_driven.iter().enumerate() {
+            if !driven {
+                let f = ni + b;
+                flow.phi[f] =
+                    rho * (flow.u[Z].boundary[b] * s[f][Z] + flow.u[R].boundary[b] * s[f][R]);
+            }
+        }
+        self.boundaries = boundaries;
+        Ok(())
+    }
+
+    /// Sets the mass flux (kg/s per radian) the continuity residual is normalised by: a drive
+    /// whose inlet flux passes through zero normalises by its amplitude.
+    pub fn set_continuity_scale(&mut self, mass_flux_kg_s_rad: f64) {
+        self.inlet_flux = mass_flux_kg_s_rad.abs().max(1e-300);
+    }
+
     /// Switches on the turbulence model `model` (its registry entry), starting from uniform
     /// initial fields (the model's units).
     pub fn enable_turbulence(&mut self, model: &crate::turbulence::ModelEntry, initial: [f64; 2]) {

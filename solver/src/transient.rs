@@ -262,7 +262,7 @@ impl SimpleSolver {
 
     /// The old time levels after a step that ended in `flow`: level n is `flow`, level n-1 the
     /// previous level n (or `flow` again on the first step).
-    fn levels_of(&self, flow: &Flow, previous: Option<TimeLevels>) -> TimeLevels {
+    pub(crate) fn levels_of(&self, flow: &Flow, previous: Option<TimeLevels>) -> TimeLevels {
         let rho = self.fluid.density_kg_m3;
         let interp = pressure::interpolated_flux(&self.mesh, rho, &flow.u);
         let u_now = [flow.u[Z].internal.clone(), flow.u[R].internal.clone()];

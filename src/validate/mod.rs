@@ -3,6 +3,8 @@
 //!
 //! - [`laminar`]: Hagen-Poiseuille, its observed order of accuracy, developing flow K(inf),
 //!   mass conservation;
+//! - [`womersley`]: laminar oscillating pipe flow against Womersley's impedance at alpha = 1, 5,
+//!   20 and (full run) its observed orders in time and space;
 //! - [`turbulent`]: developed turbulent pipe friction against Colebrook and the law of the wall;
 //! - [`fittings`]: sudden expansions (Borda-Carnot) and contractions (Rennels), conical contraction;
 //! - [`fda_nozzle`]: the FDA benchmark nozzle's measured wall pressures and jet lengths (Hariharan
@@ -19,6 +21,7 @@ pub mod laminar;
 pub mod measure;
 pub mod ports;
 pub mod turbulent;
+pub mod womersley;
 
 use serde::Serialize;
 
@@ -176,6 +179,8 @@ pub fn run(quick: bool, verbose: bool) -> anyhow::Result<Report> {
     };
     say("laminar pipe cases");
     checks.extend(laminar::checks(quick)?);
+    say("oscillating pipe flow against Womersley");
+    checks.extend(womersley::checks(quick)?);
     say("turbulent pipe friction and law of the wall");
     checks.extend(turbulent::checks(quick)?);
     say("sudden expansions and contractions");

@@ -1,0 +1,361 @@
+//! The periodic loop: the time loop of [`crate::transient`] driven by a boundary motion of period
+//! `T`, run cycle after cycle until the cycles repeat.
+//!
+//! Each step sets the patches to the drive's state at the new time level (a moving wall or end
+//! plug at `x'(t)`, an inlet at that bulk velocity) and takes the same outer correctors as any
+//! time step. The loop stops when the energy the port force takes out of the drive over a cycle,
+//! `E = int F_z U dt`, changes by less than the tolerance from one cycle to the next; the last
+//! cycle's step records and its flow at evenly spaced phases are the answer.
+
+use crate::boundary::PatchCondition;
+use crate::error::SolverError;
+use crate::flow::{Flow, Residuals};
+use crate::report;
+use crate::simple::SimpleSolver;
+use crate::terms::ddt::TimeScheme;
+use crate::transient::TimeControls;
+use geometry::{PatchKind, R, Z};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Controls of the periodic loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicControls {
+    /// Period of the drive, s.
+    pub period_s: f64,
+    /// Time steps per period (the step is `period_s / steps_per_cycle`).
+    pub steps_per_cycle: usize,
+    /// Cycles run at least before the energy test may end the loop.
+    pub min_cycles: usize,
+    /// Cycles run at most.
+    pub max_cycles: usize,
+    /// Relative change of the cycle energy from one cycle to the next that counts as repeating.
+    pub energy_tolerance: f64,
+    /// Flow states kept per cycle, at evenly spaced phases (0 keeps none).
+    pub phases: usize,
+    /// Time of the first time level, s (the drive's phase where the flow starts).
+    pub start_time_s: f64,
+    /// Outer correctors of each step.
+    pub outer_correctors: usize,
+    /// A step ends when its largest residual is below this.
+    pub outer_tolerance: f64,
+    /// Momentum relaxation of the outer iterations before the last.
+    pub relax_u: f64,
+    /// Turbulence relaxation of the outer iterations.
+    pub relax_turbulence: f64,
+    /// Two axial positions (m) whose face planes' static pressure difference each step records.
+    pub probe_planes_m: Option<[f64; 2]>,
+}
+
+impl PeriodicControls {
+    /// Time step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.period_s / self.steps_per_cycle as f64
+    }
+
+    fn time_controls(&self) -> TimeControls {
+        TimeControls {
+            dt_s: self.dt_s(),
+            outer_correctors: self.outer_correctors,
+            outer_tolerance: self.outer_tolerance,
+            relax_u: self.relax_u,
+            relax_turbulence: self.relax_turbulence,
+            max_steps: self.max_cycles * self.steps_per_cycle,
+            block_steps: self.steps_per_cycle,
+            min_periods: 1,
+            mean_tolerance: self.energy_tolerance,
+        }
+    }
+}
+
+/// What the drive sets at a time level.
+pub struct DriveState {
+    /// The drive's velocity (the bulk velocity through the end planes), m/s.
+    pub velocity_m_s: f64,
+    /// The patch conditions at that time, one per mesh patch.
+    pub patches: Vec<Box<dyn PatchCondition>>,
+}
+
+/// The integrals of one time step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Time at the end of the step, s.
+    pub time_s: f64,
+    /// The drive's velocity at that time, m/s.
+    pub velocity_m_s: f64,
+    /// Area-averaged mean static pressure, inlet plane minus outlet plane, Pa.
+    pub dp_static_pa: f64,
+    /// Area-averaged total pressure `p + rho |u|^2 / 2`, inlet plane minus outlet plane, Pa (at
+    /// end plugs, whose velocity is uniform, the flux-weighted value too; it stays defined when
+    /// the flux passes through zero).
+    pub dp_total_pa: f64,
+    /// Axial force of the fluid on the port walls, full circle, N.
+    pub force_z_n: f64,
+    /// Area-averaged static pressure on the first probe plane minus that on the second, Pa.
+    pub dp_probe_pa: Option<f64>,
+    /// Outer iterations the step took.
+    pub outer_iterations: usize,
+}
+
+/// The periodic loop's answer.
+#[derive(Debug, Clone)]
+pub struct PeriodicSolution {
+    /// Every step's record, from the first step.
+    pub records: Vec<StepRecord>,
+    /// Energy `int F_z U dt` of each complete cycle, J.
+    pub cycle_energy_j: Vec<f64>,
+    /// Relative change of the energy over the last cycle (`None` after one cycle).
+    pub cycle_energy_change: Option<f64>,
+    /// True when the cycles repeat to the tolerance.
+    pub repeating: bool,
+    /// The last cycle's flow at its phases: (phase in degrees of the drive, flow).
+    pub phase_flows: Vec<(f64, Flow)>,
+    /// Residuals of every outer iteration.
+    pub history: Vec<Residuals>,
+}
+
+impl PeriodicSolution {
+    /// The records of the last complete cycle.
+    pub fn last_cycle(&self, steps_per_cycle: usize) -> &[StepRecord] {
+        let n = self.records.len() / steps_per_cycle * steps_per_cycle;
+        &self.records[n.saturating_sub(steps_per_cycle)..n]
+    }
+}
+
+/// Energy `int F_z U dt` over whole-period records of uniform step `dt_s`, J: the rectangle rule
+/// on evenly spaced samples of a periodic integrand, exact for its harmonics below the Nyquist
+/// order.
+pub fn cycle_energy_j(records: &[StepRecord], dt_s: f64) -> f64 {
+    records
+        .iter()
+        .map(|r| r.force_z_n * r.velocity_m_s)
+        .sum::<f64>()
+        * dt_s
+}
+
+impl SimpleSolver {
+    /// Marches `flow` under `drive` (its state at a time, s) from `controls.start_time_s` until
+    /// the cycle energy repeats or `max_cycles` are spent; `observe` sees every outer iteration.
+    pub fn solve_periodic(
+        &mut self,
+        mut flow: Flow,
+        controls: &PeriodicControls,
+        mut drive: impl FnMut(f64) -> DriveState,
+        mut observe: impl FnMut(&Residuals),
+    ) -> Result<PeriodicSolution, SolverError> {
+        if controls.steps_per_cycle < 4 || controls.max_cycles == 0 {
+            return Err(SolverError::Setup(format!(
+                "a periodic solve needs at least 4 steps per cycle and 1 cycle (got {} and {})",
+                controls.steps_per_cycle, controls.max_cycles
+            )));
+        }
+        let time = controls.time_controls();
+        let dt = time.dt_s;
+        let n = controls.steps_per_cycle;
+        let start = drive(controls.start_time_s);
+        self.set_patches(&mut flow, start.patches)?;
+        self.previous = None;
+        self.grad_u = None;
+        let mut levels = self.levels_of(&flow, None);
+        let mut records = Vec::new();
+        let mut history = Vec::new();
+        let mut energies = Vec::new();
+        let mut change = None;
+        let mut repeating = false;
+        let mut phase_flows = Vec::new();
+        let mut last_phase_flows = Vec::new();
+        // The steps (within a cycle) nearest evenly spaced phases.
+        let phase_steps: Vec<usize> = (0..controls.phases)
+            .map(|j| (j * n + controls.phases / 2) / controls.phases)
+            .collect();
+        let mut iteration = 1;
+        for step in 1..=controls.max_cycles * n {
+            let t = controls.start_time_s + step as f64 * dt;
+            let state = drive(t);
+            self.set_patches(&mut flow, state.patches)?;
+            let scheme = if step == 1 {
+                TimeScheme::Euler
+            } else {
+                TimeScheme::Backward
+            };
+            let rs = self.time_step(&mut flow, &levels, scheme, &time, iteration)?;
+            iteration += rs.len();
+            for r in &rs {
+                observe(r);
+            }
+            let mut record = self.step_record(&flow, t, state.velocity_m_s, rs.len());
+            record.dp_probe_pa = controls.probe_planes_m.and_then(|[a, b]| {
+                let rho = self.fluid.density_kg_m3;
+                let pa = report::plane_static_pressure(&self.mesh, &flow, rho, a)?.1;
+                let pb = report::plane_static_pressure(&self.mesh, &flow, rho, b)?.1;
+                Some(pa - pb)
+            });
+            records.push(record);
+            history.extend(rs);
+            levels = self.levels_of(&flow, Some(levels));
+            let in_cycle = step % n;
+            if phase_steps.contains(&in_cycle) {
+                let phase = 360.0 * ((t / controls.period_s).fract());
+                phase_flows.push((phase, flow.clone()));
+            }
+            if in_cycle == 0 {
+                let cycle = &records[records.len() - n..];
+                let e = cycle_energy_j(cycle, dt);
+                if let Some(&previous) = energies.last() {
+                    let c: f64 = (e - previous) / f64::max(e.abs(), 1e-300);
+                    change = Some(c.abs());
+                }
+                energies.push(e);
+                last_phase_flows = std::mem::take(&mut phase_flows);
+                if energies.len() >= controls.min_cycles.max(2)
+                    && change.is_some_and(|c| c < controls.energy_tolerance)
+                {
+                    repeating = true;
+                    break;
+                }
+            }
+        }
+        last_phase_flows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(PeriodicSolution {
+            records,
+            cycle_energy_j: energies,
+            cycle_energy_change: change,
+            repeating,
+            phase_flows: last_phase_flows,
+            history,
+        })
+    }
+
+    /// The integrals of `flow` at the end of a step.
+    fn step_record(&self, flow: &Flow, t: f64, velocity: f64, outer: usize) -> StepRecord {
+        let mesh = &self.mesh;
+        let rho = self.fluid.density_kg_m3;
+        let plane = |kind| report::area_averaged_pressure(mesh, flow, rho, kind).unwrap_or(0.0);
+        let total = |kind| area_averaged_total_pressure(mesh, flow, rho, kind).unwrap_or(0.0);
+        let (fp, fv) = report::wall_force_z(mesh, flow, &self.mu_face, PatchKind::PortWall);
+        StepRecord {
+            time_s: t,
+            velocity_m_s: velocity,
+            dp_static_pa: plane(PatchKind::Inlet) - plane(PatchKind::Outlet),
+            dp_total_pa: total(PatchKind::Inlet) - total(PatchKind::Outlet),
+            force_z_n: fp + fv,
+            dp_probe_pa: None,
+            outer_iterations: outer,
+        }
+    }
+}
+
+/// Area-averaged total pressure `p - 2/3 rho k + rho |u|^2 / 2` on the faces of `kind`, Pa.
+fn area_averaged_total_pressure(
+    mesh: &crate::fvmesh::FvMesh,
+    flow: &Flow,
+    rho: f64,
+    kind: PatchKind,
+) -> Option<f64> {
+    let patch = mesh.mesh.patch(kind)?;
+    let ni = mesh.n_internal();
+    let (mut sum, mut area) = (0.0, 0.0);
+    for f in patch.faces() {
+        let b = f - ni;
+        let (uz, ur) = (flow.u[Z].boundary[b], flow.u[R].boundary[b]);
+        let p0 = flow.p.boundary[b] - flow.static_pressure_offset(rho, b)
+            + 0.5 * rho * (uz * uz + ur * ur);
+        sum += p0 * mesh.mesh.face_area[f];
+        area += mesh.mesh.face_area[f];
+    }
+    (area > 0.0).then(|| sum / area)
+}
+
+/// First-harmonic and higher-harmonic content of one period of evenly spaced samples `x_j` at
+/// times `t_j` of a drive of angular frequency `omega`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Harmonics {
+    /// Mean over the period.
+    pub mean: f64,
+    /// `a_1` of `x = mean + a_1 cos(w t) + b_1 sin(w t) + ...`.
+    pub cos: f64,
+    /// `b_1`.
+    pub sin: f64,
+    /// RMS of everything but the mean and the first harmonic over the first harmonic's RMS.
+    pub higher_share: f64,
+}
+
+/// The Fourier coefficients of one period: the rectangle rule on evenly spaced samples is exact
+/// for every harmonic below half the sample count.
+pub fn harmonics(t: &[f64], x: &[f64], omega_rad_s: f64) -> Harmonics {
+    let n = x.len().max(1) as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let (mut a, mut b) = (0.0, 0.0);
+    for (&tj, &xj) in t.iter().zip(x) {
+        a += xj * (omega_rad_s * tj).cos();
+        b += xj * (omega_rad_s * tj).sin();
+    }
+    let (a, b) = (2.0 * a / n, 2.0 * b / n);
+    let variance = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+    let first = 0.5 * (a * a + b * b);
+    let higher = (variance - first).max(0.0);
+    Harmonics {
+        mean,
+        cos: a,
+        sin: b,
+        higher_share: if first > 0.0 {
+            (higher / first).sqrt()
+        } else {
+            0.0
+        },
+    }
+}
+
+/// `2 pi f`, rad/s.
+pub fn angular_frequency(frequency_hz: f64) -> f64 {
+    2.0 * PI * frequency_hz
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonics_recover_a_trigonometric_polynomial() {
+        // x = 1 + 2 cos + 3 sin + 0.5 cos(3 w t): exact to rounding on 32 samples.
+        let w = 2.0 * PI * 7.0;
+        let n = 32;
+        let t: Vec<f64> = (1..=n).map(|j| j as f64 / (7.0 * n as f64)).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| 1.0 + 2.0 * (w * t).cos() + 3.0 * (w * t).sin() + 0.5 * (3.0 * w * t).cos())
+            .collect();
+        let h = harmonics(&t, &x, w);
+        assert!((h.mean - 1.0).abs() < 1e-12);
+        assert!((h.cos - 2.0).abs() < 1e-12);
+        assert!((h.sin - 3.0).abs() < 1e-12);
+        // RMS of 0.5 cos(3wt) over that of the first harmonic, sqrt(13)/sqrt(2) ... exactly.
+        let expect = (0.125f64 / 6.5).sqrt();
+        assert!((h.higher_share - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cycle_energy_of_a_linear_damper_is_pi_c_omega_x_squared() {
+        // F = c U with U = X w cos(w t): E = pi c w X^2 (the definition of c_eq inverted).
+        let (c, x, f) = (3.5, 2e-3, 11.0);
+        let w = 2.0 * PI * f;
+        let n = 50;
+        let dt = 1.0 / (f * n as f64);
+        let records: Vec<StepRecord> = (1..=n)
+            .map(|j| {
+                let u = x * w * (w * j as f64 * dt).cos();
+                StepRecord {
+                    time_s: j as f64 * dt,
+                    velocity_m_s: u,
+                    dp_static_pa: 0.0,
+                    dp_total_pa: 0.0,
+                    force_z_n: c * u,
+                    dp_probe_pa: None,
+                    outer_iterations: 1,
+                }
+            })
+            .collect();
+        let e = cycle_energy_j(&records, dt);
+        assert!((e / (PI * c * w * x * x) - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,418 @@
+//! Oscillating flow through the port: the periodic solve of a case under the relative motion
+//! `x(t) = X sin(2 pi F t)` and what the absorber reads off it.
+//!
+//! **Frame.** The solve runs in the port's frame, as every steady solve does: the port walls are
+//! at rest, the sleeve and the end plugs move at `U(t) = x'(t) = X w cos(w t)` (`kind = "pipe"`:
+//! the pipe is at rest and the inlet's bulk velocity is `U(t)`). The port frame accelerates with
+//! the port body; in it every fluid particle feels the uniform body force `-rho a_p`, which an
+//! incompressible flow with rigid walls balances by the pressure field `-rho a_p z` alone: the
+//! velocity is that of an inertial frame, and the extra force on the port, `rho V a_p` with `V` the
+//! fluid volume the port body displaces, is buoyancy that the absorber model carries in the masses
+//! of the bodies. It is left out of the solve and of every figure here.
+//!
+//! **What the port force holds.** The force of the fluid on the port walls is
+//! `F_z(t) = m_p U'(t) + (dissipative part) + (higher harmonics)`. Its part in phase with `U'` is
+//! the reaction to accelerating the port fluid relative to the port: for a bore of area `A_d` and
+//! length `L` between reservoirs of area `A_D` (`q = A_D / A_d`) it is `rho A_d L q (q - 1) U'`,
+//! exactly the coupling the absorber's lever already carries as the port fluid's mass
+//! (`m_eff = m_B q (q - 1)`, `m_B = rho A_d L`; see [`dynamics::hydraulic`]). So the absorber takes
+//! that part as an equivalent length `L_eq = m_p / (rho A_d q (q - 1))` in place of `L`, never as
+//! a force, and only the part in phase with `U` as damping: nothing is counted twice. In a pipe
+//! the wall force holds no inertia; there `L_eq` comes from the static pressure drop's part in
+//! phase with `U'`, `dp = rho L_eq U' + ...`.
+//!
+//! **Per cycle.** The energy the port takes out of the relative motion, `E = int F_z U dt` over
+//! the last cycle, gives `c_eq = E / (pi w X^2)` (for `F = c x'` this is `c`); with the rectangle
+//! rule on the cycle's evenly spaced steps it equals the first harmonic's in-phase coefficient
+//! over `X w`, the higher harmonics doing no work against a sinusoidal velocity. The quasi-steady
+//! prediction is the steady table's energy-equivalent damping at the same velocity amplitude
+//! ([`dynamics::DampingMethod::EnergyIntegral`]).
+
+use crate::case::{Case, GeometryKind};
+use crate::pipeline::{self, Summary};
+use anyhow::Context;
+use dynamics::{DampingMethod, DampingTable, PortDamper};
+use geometry::{Mesh, PatchKind};
+use serde::Serialize;
+use solver::fvmesh::FvMesh;
+use solver::periodic::{harmonics, DriveState, PeriodicControls, StepRecord};
+use solver::{Flow, SimpleSolver};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// What to run: the relative motion and the loop's resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Oscillation {
+    /// Frequency `F`, Hz.
+    pub frequency_hz: f64,
+    /// Relative displacement amplitude `X`, m (the reservoir fluid's stroke).
+    pub amplitude_m: f64,
+    /// Time steps per cycle.
+    pub steps_per_cycle: usize,
+    /// Cycles at most.
+    pub max_cycles: usize,
+    /// Flow states written per cycle (the phase-resolved fields).
+    pub phases: usize,
+    /// Two axial positions (m) whose static pressure difference each step records.
+    pub probe_planes_m: Option<[f64; 2]>,
+}
+
+/// Relative change of the cycle energy from one cycle to the next below which the cycles
+/// repeat (the issue's 0.5 %).
+pub const ENERGY_TOLERANCE: f64 = 5e-3;
+
+/// Steps per cycle unless asked otherwise: 128 keeps the second-order time error of the first
+/// harmonic near 1e-4 (BDF2's `(w dt)^2 / 3` amplitude error at `w dt = 2 pi / 128`).
+pub const STEPS_PER_CYCLE: usize = 128;
+
+/// Cycles at most unless asked otherwise.
+pub const MAX_CYCLES: usize = 40;
+
+/// Phase-resolved fields written per cycle unless asked otherwise (every 30 degrees).
+pub const PHASES: usize = 12;
+
+/// Fractions of the velocity amplitude the quasi-steady table is solved at, in each direction.
+pub const QUASI_STEADY_FRACTIONS: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
+
+/// The figures of one periodic solve, as written to `oscillate.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct OscillationSummary {
+    /// Case name.
+    pub name: String,
+    /// Turbulence model.
+    pub model: String,
+    /// Drive frequency, Hz.
+    pub frequency_hz: f64,
+    /// Relative displacement amplitude `X`, m.
+    pub amplitude_m: f64,
+    /// Velocity amplitude of the relative motion `X w`, m/s.
+    pub velocity_amplitude_m_s: f64,
+    /// Bulk velocity amplitude in the narrowest bore, `q X w`, m/s.
+    pub port_velocity_amplitude_m_s: f64,
+    /// Reynolds number of that amplitude on the narrowest bore.
+    pub port_reynolds_amplitude: f64,
+    /// Womersley number `(d/2) sqrt(w / nu)` on the narrowest bore.
+    pub womersley_number: f64,
+    /// Keulegan-Carpenter number `2 pi q X / d` on the narrowest bore.
+    pub keulegan_carpenter_number: f64,
+    /// Stokes-layer thickness `sqrt(2 nu / w)`, m.
+    pub stokes_layer_m: f64,
+    /// Height of the thinnest wall cell on the port walls (twice its centre's wall distance), m.
+    pub wall_cell_m: f64,
+    /// Cells.
+    pub cells: usize,
+    /// Time steps per cycle.
+    pub steps_per_cycle: usize,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Cycles run.
+    pub cycles: usize,
+    /// True when the dissipated energy repeated to [`ENERGY_TOLERANCE`] over the last cycle.
+    pub cycles_repeat: bool,
+    /// Relative change of the dissipated energy over the last cycle.
+    pub cycle_energy_change: Option<f64>,
+    /// Energy the port force takes out of the relative motion over the last cycle, J.
+    pub dissipated_energy_j: f64,
+    /// Equivalent damping `E / (pi w X^2)`, N s/m.
+    pub c_eq_n_s_m: f64,
+    /// Mean port force over the last cycle, N.
+    pub force_mean_n: f64,
+    /// First-harmonic port force in phase with the velocity, over the velocity amplitude, N s/m.
+    pub force_velocity_coefficient_n_s_m: f64,
+    /// First-harmonic port force in phase with the acceleration, over the acceleration amplitude
+    /// (the port's effective mass `m_p`), kg.
+    pub force_acceleration_coefficient_kg: f64,
+    /// RMS of the port force's higher harmonics over its first harmonic's.
+    pub force_higher_harmonics_share: f64,
+    /// Equivalent length `L_eq` of the port fluid, m (see `equivalent_length_basis`).
+    pub equivalent_length_m: f64,
+    /// What `L_eq` is read from: "port force" (`m_p / (rho A_d q (q - 1))`) or "pressure drop"
+    /// (pipes: `dp = rho L_eq U'`).
+    pub equivalent_length_basis: String,
+    /// One-dimensional equivalent length of the port body, `int A_d / A(z) dz` (a pipe: its
+    /// length), m: the inertance length without end corrections.
+    pub bore_equivalent_length_m: f64,
+    /// Static pressure drop's first harmonic: in phase with the velocity, Pa s/m.
+    pub dp_static_velocity_coefficient_pa_s_m: f64,
+    /// Static pressure drop's first harmonic in phase with the acceleration, Pa s^2/m.
+    pub dp_static_acceleration_coefficient_pa_s2_m: f64,
+    /// The steady table's energy-equivalent damping at the same velocity amplitude, N s/m
+    /// (`None` when it was not asked for).
+    pub quasi_steady_c_eq_n_s_m: Option<f64>,
+    /// `c_eq / quasi_steady_c_eq`.
+    pub c_eq_ratio_to_quasi_steady: Option<f64>,
+    /// Largest outer-iteration count of a step in the last cycle.
+    pub max_outer_iterations: usize,
+    /// Wall-clock time of the periodic solve, s.
+    pub wall_seconds: f64,
+}
+
+/// A periodic solve's figures, its records and the last cycle's phase-resolved flow.
+pub struct Oscillated {
+    /// The figures.
+    pub summary: OscillationSummary,
+    /// Every step's record.
+    pub records: Vec<StepRecord>,
+    /// Energy of each cycle, J.
+    pub cycle_energy_j: Vec<f64>,
+    /// The last cycle's flow at its phases (degrees).
+    pub phase_flows: Vec<(f64, Flow)>,
+    /// The solver (mesh and turbulence state) used.
+    pub solver: SimpleSolver,
+}
+
+/// Area ratio `q = (D / d)^2` of reservoir to narrowest bore.
+pub fn area_ratio(case: &Case) -> f64 {
+    (case.inlet_diameter_m / case.port_diameter_m).powi(2)
+}
+
+/// Womersley number `(d/2) sqrt(w / nu)` on the narrowest bore.
+pub fn womersley_number(case: &Case, frequency_hz: f64) -> f64 {
+    0.5 * case.port_diameter_m * (2.0 * PI * frequency_hz / case.fluid.nu()).sqrt()
+}
+
+/// Keulegan-Carpenter number `2 pi q X / d` on the narrowest bore.
+pub fn keulegan_carpenter_number(case: &Case, amplitude_m: f64) -> f64 {
+    2.0 * PI * area_ratio(case) * amplitude_m / case.port_diameter_m
+}
+
+/// Checks the drive and the case: a positive frequency and amplitude, and a wall treatment that
+/// holds in a Stokes layer (laminar, or a RANS model valid down to the viscous sublayer).
+pub fn check(case: &Case, o: &Oscillation) -> Result<(), crate::case::CaseError> {
+    let bad = |key: &str, value: String, allowed: &str| crate::case::CaseError {
+        key: key.to_string(),
+        value,
+        allowed: allowed.to_string(),
+    };
+    if !(o.frequency_hz.is_finite() && o.frequency_hz > 0.0 && o.frequency_hz <= 1e4) {
+        return Err(bad(
+            "--frequency",
+            o.frequency_hz.to_string(),
+            "must be a frequency in Hz in (0, 10000]",
+        ));
+    }
+    if !(o.amplitude_m.is_finite() && o.amplitude_m > 0.0 && o.amplitude_m <= 1.0) {
+        return Err(bad(
+            "--amplitude",
+            o.amplitude_m.to_string(),
+            "must be a relative displacement amplitude in m in (0, 1]",
+        ));
+    }
+    let u = o.amplitude_m * 2.0 * PI * o.frequency_hz;
+    crate::case::check_velocity("--amplitude x 2 pi --frequency (velocity amplitude)", u)?;
+    if o.steps_per_cycle < 16 {
+        return Err(bad(
+            "--steps-per-cycle",
+            o.steps_per_cycle.to_string(),
+            "must be at least 16 (the first harmonic needs them; 128 is the default)",
+        ));
+    }
+    if o.max_cycles < 2 {
+        return Err(bad(
+            "--cycles",
+            o.max_cycles.to_string(),
+            "must be at least 2 (two cycles are compared)",
+        ));
+    }
+    if let Some(model) = case.flow.model.turbulence() {
+        if !model.wall_yplus.contains(1.0) {
+            return Err(bad(
+                "flow.model",
+                format!("{:?}", model.name),
+                "must hold in the Stokes layer of oscillating flow: \"laminar\", \"k-omega-sst\" or \
+                 \"k-epsilon-two-layer\" (log-law wall functions assume a steady log layer; \
+                 pass --model k-omega-sst to run this case with SST)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The drive of `case` at time `t` (s): the patches with every moving boundary at
+/// `U(t) = X w cos(w t)`.
+fn drive(case: &Case, mesh: &Mesh, o: &Oscillation, t: f64) -> DriveState {
+    let w = 2.0 * PI * o.frequency_hz;
+    let u = o.amplitude_m * w * (w * t).cos();
+    DriveState {
+        velocity_m_s: u,
+        patches: pipeline::patch_conditions(case, mesh, u),
+    }
+}
+
+/// The periodic solve of `case` under `o`, starting from rest at the phase where `U = 0`;
+/// `table` is the steady damping table for the quasi-steady comparison, if any.
+pub fn oscillate(
+    case: &Case,
+    o: &Oscillation,
+    table: Option<&DampingTable>,
+    observe: impl FnMut(&solver::Residuals),
+) -> anyhow::Result<Oscillated> {
+    check(case, o)?;
+    let start = Instant::now();
+    let w = 2.0 * PI * o.frequency_hz;
+    let u_amp = o.amplitude_m * w;
+    let mesh = Mesh::build(&case.outline, &case.mesh_controls(u_amp))?;
+    geometry::quality::check(&mesh, &case.outline)
+        .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
+    let patches = pipeline::patch_conditions(case, &mesh, u_amp);
+    let mut solver =
+        SimpleSolver::new(FvMesh::new(mesh.clone()), case.fluid, case.solver, patches)?;
+    if let Some(model) = case.flow.model.turbulence() {
+        solver.enable_turbulence(model, pipeline::inlet_turbulence_of(case, u_amp));
+    }
+    // Turbulent: start from the potential flow's turbulence at the amplitude, then from rest.
+    let mut flow = pipeline::starting_flow(case, &mut solver, u_amp)?;
+    let rest = solver.initial_flow(0.0);
+    flow.u = rest.u;
+    flow.p = rest.p;
+    flow.phi = rest.phi;
+    let inlet_area = 0.25 * PI * case.inlet_diameter_m.powi(2) / (2.0 * PI);
+    solver.set_continuity_scale(case.fluid.density_kg_m3 * u_amp * inlet_area);
+    let period = 1.0 / o.frequency_hz;
+    let controls = PeriodicControls {
+        period_s: period,
+        steps_per_cycle: o.steps_per_cycle,
+        min_cycles: 3,
+        max_cycles: o.max_cycles,
+        energy_tolerance: ENERGY_TOLERANCE,
+        phases: o.phases,
+        start_time_s: 0.25 * period,
+        outer_correctors: 20,
+        outer_tolerance: 1e-5,
+        relax_u: 0.9,
+        relax_turbulence: 0.9,
+        probe_planes_m: o.probe_planes_m,
+    };
+    let solution = solver
+        .solve_periodic(flow, &controls, |t| drive(case, &mesh, o, t), observe)
+        .with_context(|| {
+            format!(
+                "case {:?} oscillating at {} Hz, amplitude {} m",
+                case.name, o.frequency_hz, o.amplitude_m
+            )
+        })?;
+    let n = o.steps_per_cycle;
+    let last = solution.last_cycle(n);
+    let dt = controls.dt_s();
+    let energy = solver::periodic::cycle_energy_j(last, dt);
+    let t: Vec<f64> = last.iter().map(|r| r.time_s).collect();
+    let force: Vec<f64> = last.iter().map(|r| r.force_z_n).collect();
+    let dp: Vec<f64> = last.iter().map(|r| r.dp_static_pa).collect();
+    let hf = harmonics(&t, &force, w);
+    let hp = harmonics(&t, &dp, w);
+    // U = X w cos(w t), U' = -X w^2 sin(w t): coefficients per unit velocity and acceleration.
+    let accel = o.amplitude_m * w * w;
+    let (force_c, force_m) = (hf.cos / u_amp, -hf.sin / accel);
+    let (dp_c, dp_m) = (hp.cos / u_amp, -hp.sin / accel);
+    let rho = case.fluid.density_kg_m3;
+    let q = area_ratio(case);
+    let a_d = 0.25 * PI * case.port_diameter_m.powi(2);
+    let (l_eq, basis) = match case.kind {
+        GeometryKind::Pipe => (dp_m / rho, "pressure drop"),
+        GeometryKind::Port | GeometryKind::Profile => {
+            (force_m / (rho * a_d * q * (q - 1.0)), "port force")
+        }
+    };
+    let c_eq = energy / (PI * w * o.amplitude_m.powi(2));
+    let quasi = match table {
+        Some(t) => Some(quasi_steady_c_eq(t, u_amp)?),
+        None => None,
+    };
+    let nu = case.fluid.nu();
+    let wall_cell = port_wall_cell_m(&solver);
+    let summary = OscillationSummary {
+        name: case.name.clone(),
+        model: case.flow.model.name().to_string(),
+        frequency_hz: o.frequency_hz,
+        amplitude_m: o.amplitude_m,
+        velocity_amplitude_m_s: u_amp,
+        port_velocity_amplitude_m_s: q * u_amp,
+        port_reynolds_amplitude: q * u_amp * case.port_diameter_m / nu,
+        womersley_number: womersley_number(case, o.frequency_hz),
+        keulegan_carpenter_number: keulegan_carpenter_number(case, o.amplitude_m),
+        stokes_layer_m: (2.0 * nu / w).sqrt(),
+        wall_cell_m: wall_cell,
+        cells: solver.mesh.n_cells(),
+        steps_per_cycle: n,
+        dt_s: dt,
+        cycles: solution.cycle_energy_j.len(),
+        cycles_repeat: solution.repeating,
+        cycle_energy_change: solution.cycle_energy_change,
+        dissipated_energy_j: energy,
+        c_eq_n_s_m: c_eq,
+        force_mean_n: hf.mean,
+        force_velocity_coefficient_n_s_m: force_c,
+        force_acceleration_coefficient_kg: force_m,
+        force_higher_harmonics_share: hf.higher_share,
+        equivalent_length_m: l_eq,
+        equivalent_length_basis: basis.to_string(),
+        bore_equivalent_length_m: case
+            .outline
+            .bore_equivalent_length()
+            .unwrap_or(case.outline.z_max()),
+        dp_static_velocity_coefficient_pa_s_m: dp_c,
+        dp_static_acceleration_coefficient_pa_s2_m: dp_m,
+        quasi_steady_c_eq_n_s_m: quasi,
+        c_eq_ratio_to_quasi_steady: quasi.map(|qs| c_eq / qs),
+        max_outer_iterations: last.iter().map(|r| r.outer_iterations).max().unwrap_or(0),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    };
+    let numbers = [c_eq, energy, l_eq, force_c, force_m, hf.higher_share];
+    if numbers.iter().any(|x| !x.is_finite()) {
+        anyhow::bail!(
+            "case {:?} oscillating at {} Hz produced a non-finite figure: {summary:?}",
+            case.name,
+            o.frequency_hz
+        );
+    }
+    Ok(Oscillated {
+        summary,
+        records: solution.records,
+        cycle_energy_j: solution.cycle_energy_j,
+        phase_flows: solution.phase_flows,
+        solver,
+    })
+}
+
+/// Height of the thinnest wall cell on the port walls, m (twice the smallest wall distance).
+fn port_wall_cell_m(solver: &SimpleSolver) -> f64 {
+    let m = &solver.mesh;
+    let ni = m.n_internal();
+    m.mesh.patch(PatchKind::PortWall).map_or(f64::NAN, |p| {
+        p.faces()
+            .map(|f| 2.0 * m.wall_distance[f - ni])
+            .fold(f64::INFINITY, f64::min)
+    })
+}
+
+/// The steady table's energy-equivalent damping at velocity amplitude `u_amp` (m/s), N s/m.
+pub fn quasi_steady_c_eq(table: &DampingTable, u_amp: f64) -> anyhow::Result<f64> {
+    let damper = PortDamper::new(table.clone(), DampingMethod::EnergyIntegral)?;
+    Ok(damper.equivalent(u_amp).damping_n_s_m)
+}
+
+/// The steady damping table of `case` at [`QUASI_STEADY_FRACTIONS`] of `u_amp` (m/s) in both
+/// directions, solved in parallel; an unconverged point is an error.
+pub fn steady_table(case: &Case, u_amp: f64) -> anyhow::Result<(DampingTable, Vec<Summary>)> {
+    use rayon::prelude::*;
+    let velocities: Vec<f64> = QUASI_STEADY_FRACTIONS
+        .iter()
+        .flat_map(|f| [-f * u_amp, f * u_amp])
+        .collect();
+    let summaries: Vec<Summary> = velocities
+        .par_iter()
+        .map(|&v| pipeline::solve(case, v, |_| {}).map(|s| s.summary))
+        .collect::<anyhow::Result<_>>()?;
+    if let Some(s) = summaries.iter().find(|s| !s.converged) {
+        anyhow::bail!(
+            "the steady solve of {:?} at {} m/s for the quasi-steady table did not converge",
+            case.name,
+            s.velocity_m_s
+        );
+    }
+    let rows: Vec<_> = summaries
+        .iter()
+        .map(crate::output::table::damping_row)
+        .collect();
+    Ok((DampingTable::new(&rows)?, summaries))
+}
