@@ -66,6 +66,10 @@ enum Command {
         /// A damping.csv written by `portdamp sweep` (replaces the absorber damper c).
         #[arg(long)]
         damping: Option<PathBuf>,
+        /// A map.json written by `portdamp oscillate --map` (replaces the absorber damper c and
+        /// the port fluid's mass by c_eq and rho A_d L_eq, interpolated in amplitude and frequency).
+        #[arg(long)]
+        oscillation: Option<PathBuf>,
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -127,6 +131,51 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+    /// Oscillating flow: the port driven by the relative motion x = X sin(2 pi F t) until the
+    /// cycles repeat; writes oscillate.json (c_eq, L_eq, quasi-steady ratio, Womersley and
+    /// Keulegan-Carpenter numbers), history.csv, loop.svg and phases.pvd. --map: over a grid of
+    /// frequencies and amplitudes, in parallel (map.csv, map.json, map-*.svg).
+    Oscillate {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// Drive frequency F, Hz.
+        #[arg(long)]
+        frequency: Option<f64>,
+        /// Relative displacement amplitude X, m.
+        #[arg(long)]
+        amplitude: Option<f64>,
+        /// Cycles at most (the loop stops earlier once the cycles repeat).
+        #[arg(long, default_value_t = portdamp::oscillation::MAX_CYCLES)]
+        cycles: usize,
+        /// Time steps per cycle.
+        #[arg(long, default_value_t = portdamp::oscillation::STEPS_PER_CYCLE)]
+        steps_per_cycle: usize,
+        /// A flow.model replacing the case's (log-law k-epsilon does not hold in a Stokes layer).
+        #[arg(long)]
+        model: Option<String>,
+        /// A steady damping.csv (portdamp sweep) for the quasi-steady prediction; without it the
+        /// steady table is solved here.
+        #[arg(long)]
+        table: Option<PathBuf>,
+        /// No quasi-steady prediction (no steady solves).
+        #[arg(long)]
+        no_quasi_steady: bool,
+        /// Run the map over --frequencies and --amplitudes.
+        #[arg(long)]
+        map: bool,
+        /// Map frequencies, Hz (default 5, 10, 20, 40).
+        #[arg(long, value_delimiter = ',')]
+        frequencies: Vec<f64>,
+        /// Map amplitudes, m (default: Keulegan-Carpenter numbers 1, 5 and 20 on the narrowest bore).
+        #[arg(long, value_delimiter = ',')]
+        amplitudes: Vec<f64>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Print no residuals.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Mesh a case, check the mesh invariants, print its quality and write mesh.vtu.
     Mesh {
@@ -192,8 +241,9 @@ fn main() -> ExitCode {
         Command::Frf {
             model,
             damping,
+            oscillation,
             out,
-        } => commands::frf::run(&model, damping.as_deref(), &out),
+        } => commands::frf::run(&model, damping.as_deref(), oscillation.as_deref(), &out),
         Command::ExportOpenfoam {
             case,
             velocity,
@@ -202,6 +252,37 @@ fn main() -> ExitCode {
         } => commands::export_openfoam::run(&case, velocity, &out, iterations),
         Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
         Command::Mesh { case, out } => commands::mesh::run(&case, &out),
+        Command::Oscillate {
+            case,
+            frequency,
+            amplitude,
+            cycles,
+            steps_per_cycle,
+            model,
+            table,
+            no_quasi_steady,
+            map,
+            frequencies,
+            amplitudes,
+            out,
+            quiet,
+        } => commands::oscillate::run(
+            &case,
+            &commands::oscillate::Options {
+                frequency_hz: frequency,
+                amplitude_m: amplitude,
+                cycles,
+                steps_per_cycle,
+                model,
+                table,
+                no_quasi_steady,
+                map,
+                frequencies_hz: frequencies,
+                amplitudes_m: amplitudes,
+                out,
+                quiet,
+            },
+        ),
         Command::Run { out, quiet } => commands::run::run(&out, quiet),
     };
     match result {

@@ -55,6 +55,8 @@ pub struct Oscillation {
     pub phases: usize,
     /// Two axial positions (m) whose static pressure difference each step records.
     pub probe_planes_m: Option<[f64; 2]>,
+    /// A step's outer iterations end below this residual ([`OUTER_TOLERANCE`]).
+    pub outer_tolerance: f64,
 }
 
 /// Relative change of the cycle energy from one cycle to the next below which the cycles
@@ -64,6 +66,14 @@ pub const ENERGY_TOLERANCE: f64 = 5e-3;
 /// Steps per cycle unless asked otherwise: 128 keeps the second-order time error of the first
 /// harmonic near 1e-4 (BDF2's `(w dt)^2 / 3` amplitude error at `w dt = 2 pi / 128`).
 pub const STEPS_PER_CYCLE: usize = 128;
+
+/// A step's outer iterations end when every residual is below this, the time loop's tolerance:
+/// on the seed port, laminar at 20 Hz, 1e-3 and 1e-5 give c_eq within 0.01 % and L_eq within
+/// 1e-5 (the iteration error stays below the time error of [`STEPS_PER_CYCLE`]).
+pub const OUTER_TOLERANCE: f64 = 1e-3;
+
+/// Outer iterations a step may take at most.
+pub const OUTER_CORRECTORS: usize = 20;
 
 /// Cycles at most unless asked otherwise.
 pub const MAX_CYCLES: usize = 40;
@@ -132,6 +142,9 @@ pub struct OscillationSummary {
     /// One-dimensional equivalent length of the port body, `int A_d / A(z) dz` (a pipe: its
     /// length), m: the inertance length without end corrections.
     pub bore_equivalent_length_m: f64,
+    /// `L_eq` of inviscid, irrotational flow on the case's mesh (the high-frequency, small-stroke
+    /// limit, end effects included), m.
+    pub potential_flow_equivalent_length_m: f64,
     /// Static pressure drop's first harmonic: in phase with the velocity, Pa s/m.
     pub dp_static_velocity_coefficient_pa_s_m: f64,
     /// Static pressure drop's first harmonic in phase with the acceleration, Pa s^2/m.
@@ -143,6 +156,9 @@ pub struct OscillationSummary {
     pub c_eq_ratio_to_quasi_steady: Option<f64>,
     /// Largest outer-iteration count of a step in the last cycle.
     pub max_outer_iterations: usize,
+    /// Largest residual a step of the last cycle ended with (the outer tolerance is
+    /// [`OUTER_TOLERANCE`]; a step that reached the corrector limit ends above it).
+    pub max_step_residual: f64,
     /// Wall-clock time of the periodic solve, s.
     pub wall_seconds: f64,
 }
@@ -251,9 +267,7 @@ pub fn oscillate(
     let start = Instant::now();
     let w = 2.0 * PI * o.frequency_hz;
     let u_amp = o.amplitude_m * w;
-    let mesh = Mesh::build(&case.outline, &case.mesh_controls(u_amp))?;
-    geometry::quality::check(&mesh, &case.outline)
-        .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
+    let mesh = oscillation_mesh(case, u_amp, w)?;
     let patches = pipeline::patch_conditions(case, &mesh, u_amp);
     let mut solver =
         SimpleSolver::new(FvMesh::new(mesh.clone()), case.fluid, case.solver, patches)?;
@@ -277,8 +291,8 @@ pub fn oscillate(
         energy_tolerance: ENERGY_TOLERANCE,
         phases: o.phases,
         start_time_s: 0.25 * period,
-        outer_correctors: 20,
-        outer_tolerance: 1e-5,
+        outer_correctors: OUTER_CORRECTORS,
+        outer_tolerance: o.outer_tolerance,
         relax_u: 0.9,
         relax_turbulence: 0.9,
         probe_planes_m: o.probe_planes_m,
@@ -319,7 +333,7 @@ pub fn oscillate(
         None => None,
     };
     let nu = case.fluid.nu();
-    let wall_cell = port_wall_cell_m(&solver);
+    let wall_cell = thinnest_wall_cell_m(&solver.mesh);
     let summary = OscillationSummary {
         name: case.name.clone(),
         model: case.flow.model.name().to_string(),
@@ -350,11 +364,13 @@ pub fn oscillate(
             .outline
             .bore_equivalent_length()
             .unwrap_or(case.outline.z_max()),
+        potential_flow_equivalent_length_m: potential_flow_equivalent_length(case, u_amp)?,
         dp_static_velocity_coefficient_pa_s_m: dp_c,
         dp_static_acceleration_coefficient_pa_s2_m: dp_m,
         quasi_steady_c_eq_n_s_m: quasi,
         c_eq_ratio_to_quasi_steady: quasi.map(|qs| c_eq / qs),
         max_outer_iterations: last.iter().map(|r| r.outer_iterations).max().unwrap_or(0),
+        max_step_residual: last.iter().map(|r| r.final_residual).fold(0.0, f64::max),
         wall_seconds: start.elapsed().as_secs_f64(),
     };
     let numbers = [c_eq, energy, l_eq, force_c, force_m, hf.higher_share];
@@ -374,9 +390,67 @@ pub fn oscillate(
     })
 }
 
+/// Largest wall cell per Stokes-layer thickness `sqrt(2 nu / w)`: the first cell centre at a
+/// sixth of the layer puts about six cells across it with the mesh's growth of 1.25.
+pub const WALL_CELL_PER_STOKES_LAYER: f64 = 1.0 / 3.0;
+
+/// The case's mesh at velocity amplitude `u_amp`, with its wall cells graded down to
+/// [`WALL_CELL_PER_STOKES_LAYER`] of the Stokes layer at `w` where they are thicker.
+fn oscillation_mesh(case: &Case, u_amp: f64, w: f64) -> anyhow::Result<Mesh> {
+    let mut controls = case.mesh_controls(u_amp);
+    let mesh = Mesh::build(&case.outline, &controls)?;
+    let stokes = (2.0 * case.fluid.nu() / w).sqrt();
+    let limit = WALL_CELL_PER_STOKES_LAYER * stokes;
+    let thinnest = thinnest_wall_cell_m(&FvMesh::new(mesh.clone()));
+    let mesh = if thinnest > limit * 1.0001 {
+        controls.wall_cell_m = Some(controls.wall_cell_m.map_or(limit, |h| h.min(limit)));
+        Mesh::build(&case.outline, &controls)?
+    } else {
+        mesh
+    };
+    geometry::quality::check(&mesh, &case.outline)
+        .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
+    Ok(mesh)
+}
+
+/// The port fluid's equivalent length in inviscid, irrotational flow on the case's mesh at
+/// velocity scale `u_ref` (m/s): the limit of `L_eq` at high frequency and small stroke, end
+/// effects (the flow converging into and spreading out of the bore) included.
+///
+/// With the plugs at `U`, the fluid's kinetic energy is `T = M_tot U^2 / 2` and its axial
+/// momentum `P = rho A_D z_max U` (every section carries the same flux). The plugs do work
+/// `M_tot U U'` and exert `M_tot U'`; the momentum balance leaves `F_z = (M_tot - P / U) U'` on
+/// the port, so `m_p = (2 T - P U) / U^2` and `L_eq = m_p / (rho A_d q (q - 1))`. A pipe has no
+/// port walls that carry the inertia; its limit is its own length, returned as such.
+pub fn potential_flow_equivalent_length(case: &Case, u_ref: f64) -> anyhow::Result<f64> {
+    if case.kind == GeometryKind::Pipe {
+        return Ok(case.outline.z_max());
+    }
+    let mesh = Mesh::build(&case.outline, &case.mesh_controls(u_ref))?;
+    let patches = pipeline::patch_conditions(case, &mesh, u_ref);
+    let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
+    let mut flow = solver.initial_flow(u_ref);
+    solver.potential_flow(&mut flow)?;
+    let rho = case.fluid.density_kg_m3;
+    let g = &solver.mesh.mesh;
+    let (mut two_t, mut p) = (0.0, 0.0);
+    for i in 0..g.n_cells() {
+        let (uz, ur) = (
+            flow.u[geometry::Z].internal[i],
+            flow.u[geometry::R].internal[i],
+        );
+        let v = 2.0 * PI * g.cell_volume[i];
+        two_t += rho * (uz * uz + ur * ur) * v;
+        p += rho * uz * v;
+    }
+    let m_p = (two_t - p * u_ref) / (u_ref * u_ref);
+    let q = area_ratio(case);
+    let a_d = 0.25 * PI * case.port_diameter_m.powi(2);
+    Ok(m_p / (rho * a_d * q * (q - 1.0)))
+}
+
 /// Height of the thinnest wall cell on the port walls, m (twice the smallest wall distance).
-fn port_wall_cell_m(solver: &SimpleSolver) -> f64 {
-    let m = &solver.mesh;
+fn thinnest_wall_cell_m(m: &FvMesh) -> f64 {
     let ni = m.n_internal();
     m.mesh.patch(PatchKind::PortWall).map_or(f64::NAN, |p| {
         p.faces()
@@ -391,14 +465,11 @@ pub fn quasi_steady_c_eq(table: &DampingTable, u_amp: f64) -> anyhow::Result<f64
     Ok(damper.equivalent(u_amp).damping_n_s_m)
 }
 
-/// The steady damping table of `case` at [`QUASI_STEADY_FRACTIONS`] of `u_amp` (m/s) in both
-/// directions, solved in parallel; an unconverged point is an error.
-pub fn steady_table(case: &Case, u_amp: f64) -> anyhow::Result<(DampingTable, Vec<Summary>)> {
+/// The steady damping table of `case` at `speeds` (m/s) in both directions, solved in parallel;
+/// an unconverged point is an error.
+pub fn steady_table(case: &Case, speeds: &[f64]) -> anyhow::Result<(DampingTable, Vec<Summary>)> {
     use rayon::prelude::*;
-    let velocities: Vec<f64> = QUASI_STEADY_FRACTIONS
-        .iter()
-        .flat_map(|f| [-f * u_amp, f * u_amp])
-        .collect();
+    let velocities: Vec<f64> = speeds.iter().flat_map(|&s| [-s, s]).collect();
     let summaries: Vec<Summary> = velocities
         .par_iter()
         .map(|&v| pipeline::solve(case, v, |_| {}).map(|s| s.summary))

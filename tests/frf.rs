@@ -58,7 +58,7 @@ fn figure_b3_notch_lies_at_one_radian_per_second() {
     let csv = std::fs::read_to_string(dir.join("out/frf.csv")).unwrap();
     assert_eq!(
         csv.lines().next().unwrap(),
-        "frequency_hz,alpha11_mag,alpha11_phase_deg,alpha21_mag,alpha21_phase_deg,force_transmissibility_mag,force_transmissibility_phase_deg,absorber_damping_n_s_m,damper_velocity_amplitude_m_s"
+        "frequency_hz,alpha11_mag,alpha11_phase_deg,alpha21_mag,alpha21_phase_deg,force_transmissibility_mag,force_transmissibility_phase_deg,absorber_damping_n_s_m,damper_velocity_amplitude_m_s,port_mass_kg"
     );
     assert_eq!(csv.lines().count(), 2001);
     for svg in ["alpha11.svg", "alpha21.svg", "force-transmissibility.svg"] {

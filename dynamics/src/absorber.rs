@@ -175,6 +175,14 @@ impl AbsorberSystem {
         Ok(self)
     }
 
+    /// Replace the lever's mass `m_B` (finite, > 0): the port fluid's mass of an equivalent
+    /// length from oscillating flow.
+    pub fn with_lever_mass(mut self, mass_kg: f64) -> Result<Self, DynamicsError> {
+        self.lever.mass_kg = mass_kg;
+        self.lever.validate()?;
+        Ok(self)
+    }
+
     fn check_element(&self, element: usize, key: &str) -> Result<(), DynamicsError> {
         let n = self.system.dof_count();
         if element < n {

@@ -11,7 +11,8 @@
 //!   `m_B = rho A_d L`, `I_G = 0`);
 //! - [`frf`]: receptance, displacement and force transmissibility;
 //! - [`modal`]: undamped normal modes (`K v = w^2 M v`) and the isolation frequency `f_a`;
-//! - [`damping`]: the CFD table, its force law `c_lin v + c_quad v|v|` and equivalent damping;
+//! - [`damping`]: the CFD table, its force law `c_lin v + c_quad v|v|` and equivalent damping,
+//!   and the oscillating-flow map `c_eq(X, F)`, `L_eq(X, F)`;
 //! - [`nonlinear`]: the self-consistent amplitude-dependent damper at one frequency;
 //! - [`spring`]: the measured `k(f)`, `eta(f)` table (appendix G built in);
 //! - [`sweep`]: a full FRF sweep with its summary (natural frequencies, notch, peaks);
@@ -41,7 +42,10 @@ pub mod sweep;
 pub use absorber::{AbsorberSystem, SeedSystem};
 pub use assembly::ModelBuilder;
 pub use config::ModelFile;
-pub use damping::{DampingMethod, DampingTable, ForceLaw, ForceLawFit, PortDamper};
+pub use damping::{
+    AmplitudeDamper, DamperState, DampingMethod, DampingTable, ForceLaw, ForceLawFit,
+    OscillationMap, OscillationPoint, PortDamper,
+};
 pub use error::{DampingTableError, DynamicsError, SpringTableError};
 pub use hydraulic::HydraulicPort;
 pub use interp::TableRange;

@@ -16,7 +16,7 @@
 use nalgebra::DVector;
 
 use crate::absorber::AbsorberSystem;
-use crate::damping::PortDamper;
+use crate::damping::AmplitudeDamper;
 use crate::error::DynamicsError;
 use crate::frf::response;
 use crate::interp::TableRange;
@@ -81,6 +81,8 @@ pub struct DamperSolution {
     pub velocity_amplitude_m_s: f64,
     /// `c_eq` used for the final response.
     pub damping_n_s_m: f64,
+    /// The lever mass `m_B` used for the final response, kg.
+    pub port_mass_kg: f64,
     /// The velocity amplitude against the table's range.
     pub range: TableRange,
     /// Iterations performed.
@@ -112,7 +114,7 @@ pub fn iterate_damper(
     system: &AbsorberSystem,
     frequency_hz: f64,
     force_amplitude_n: f64,
-    damper: &PortDamper,
+    damper: &dyn AmplitudeDamper,
     settings: &IterationSettings,
     initial_velocity_m_s: Option<f64>,
 ) -> Result<DamperSolution, DynamicsError> {
@@ -136,18 +138,20 @@ pub fn iterate_damper(
     let n = system.system().dof_count();
     let mut force = DVector::zeros(n);
     force[0] = C64::new(force_amplitude_n, 0.0);
-    let (lo, hi) = damper.table().speed_range_m_s();
+    let (lo, hi) = damper.speed_range_m_s(frequency_hz);
     let mut v = initial_velocity_m_s
         .filter(|v| v.is_finite() && *v >= 0.0)
         .unwrap_or(0.5 * (lo + hi));
     let mut iterations = 0;
     loop {
         iterations += 1;
-        let eq = damper.equivalent(v);
-        let model = system
-            .clone()
-            .with_damping(element, eq.damping_n_s_m)?
-            .model()?;
+        let eq = damper.state(v, frequency_hz);
+        let mut sys = system.clone().with_damping(element, eq.damping_n_s_m)?;
+        if let Some(m) = eq.port_mass_kg {
+            sys = sys.with_lever_mass(m)?;
+        }
+        let port_mass_kg = sys.lever().mass_kg;
+        let model = sys.model()?;
         let x = response(&model, omega, &force)?;
         let g = omega * damper_displacement_m(system, &x).norm();
         let scale = g.max(v);
@@ -162,6 +166,7 @@ pub fn iterate_damper(
                 frequency_hz,
                 velocity_amplitude_m_s: g,
                 damping_n_s_m: eq.damping_n_s_m,
+                port_mass_kg,
                 range: TableRange::classify(g, lo, hi),
                 iterations,
                 relative_change: change,
@@ -178,7 +183,7 @@ pub fn solve_damper(
     system: &AbsorberSystem,
     frequency_hz: f64,
     force_amplitude_n: f64,
-    damper: &PortDamper,
+    damper: &dyn AmplitudeDamper,
     settings: &IterationSettings,
     initial_velocity_m_s: Option<f64>,
 ) -> Result<DamperSolution, DynamicsError> {

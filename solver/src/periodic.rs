@@ -95,6 +95,8 @@ pub struct StepRecord {
     pub dp_probe_pa: Option<f64>,
     /// Outer iterations the step took.
     pub outer_iterations: usize,
+    /// Largest residual of the step's last outer iteration.
+    pub final_residual: f64,
 }
 
 /// The periodic loop's answer.
@@ -183,7 +185,8 @@ impl SimpleSolver {
             for r in &rs {
                 observe(r);
             }
-            let mut record = self.step_record(&flow, t, state.velocity_m_s, rs.len());
+            let last = rs.last().map_or(0.0, |r| r.max());
+            let mut record = self.step_record(&flow, t, state.velocity_m_s, rs.len(), last);
             record.dp_probe_pa = controls.probe_planes_m.and_then(|[a, b]| {
                 let rho = self.fluid.density_kg_m3;
                 let pa = report::plane_static_pressure(&self.mesh, &flow, rho, a)?.1;
@@ -227,7 +230,14 @@ impl SimpleSolver {
     }
 
     /// The integrals of `flow` at the end of a step.
-    fn step_record(&self, flow: &Flow, t: f64, velocity: f64, outer: usize) -> StepRecord {
+    fn step_record(
+        &self,
+        flow: &Flow,
+        t: f64,
+        velocity: f64,
+        outer: usize,
+        final_residual: f64,
+    ) -> StepRecord {
         let mesh = &self.mesh;
         let rho = self.fluid.density_kg_m3;
         let plane = |kind| report::area_averaged_pressure(mesh, flow, rho, kind).unwrap_or(0.0);
@@ -241,6 +251,7 @@ impl SimpleSolver {
             force_z_n: fp + fv,
             dp_probe_pa: None,
             outer_iterations: outer,
+            final_residual,
         }
     }
 }
@@ -352,6 +363,7 @@ mod tests {
                     force_z_n: c * u,
                     dp_probe_pa: None,
                     outer_iterations: 1,
+                    final_residual: 0.0,
                 }
             })
             .collect();

@@ -7,8 +7,9 @@ use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
 use crate::output::plots::{log_plot, Series};
 use dynamics::{
-    frf_sweep, AbsorberSystem, DampingMethod, DampingTable, FrfSweep, IterationSettings,
-    PortDamper, SpringTable, SweepOptions,
+    frf_sweep, AbsorberSystem, AmplitudeDamper, DampingMethod, DampingTable, FrfSweep,
+    HydraulicPort, IterationSettings, OscillationMap, OscillationPoint, PortDamper, SpringTable,
+    SweepOptions,
 };
 use std::path::Path;
 
@@ -30,12 +31,66 @@ pub fn load_damper(path: &Path, method: DampingMethod) -> anyhow::Result<PortDam
     Ok(PortDamper::new(table, method)?)
 }
 
+/// The part of `map.json` (written by `portdamp oscillate --map`) the FRF reads.
+#[derive(serde::Deserialize)]
+struct MapFile {
+    case: String,
+    port: HydraulicPort,
+    points: Vec<MapPoint>,
+}
+
+#[derive(serde::Deserialize)]
+struct MapPoint {
+    #[serde(flatten)]
+    point: OscillationPoint,
+    cycles_repeat: bool,
+}
+
+/// Loads an oscillating-flow `map.json` as the port's damper and tuning mass, checking that its
+/// port is the one of `system`'s lever (the area ratio `q` within 1e-6).
+pub fn load_map(path: &Path, system: &AbsorberSystem) -> anyhow::Result<OscillationMap> {
+    let bad = |allowed: String| CaseError {
+        key: "--oscillation".to_string(),
+        value: path.display().to_string(),
+        allowed,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        bad(format!(
+            "must be a readable map.json written by `portdamp oscillate --map` ({e})"
+        ))
+    })?;
+    let file: MapFile = serde_json::from_str(&text).map_err(|e| {
+        bad(format!(
+            "must be a map.json written by `portdamp oscillate --map` ({e})"
+        ))
+    })?;
+    let q = file.port.area_ratio();
+    let ratio = system.lever().ratio;
+    if (q / ratio - 1.0).abs() > 1e-6 {
+        return Err(bad(format!(
+            "must be of the model's port: its area ratio (D/d)^2 = {q:.6} differs from the lever's R/r = {ratio:.6}"
+        ))
+        .into());
+    }
+    for p in file.points.iter().filter(|p| !p.cycles_repeat) {
+        eprintln!(
+            "warning: {}: the map point of {} at {} Hz, {} m did not repeat its cycles",
+            path.display(),
+            file.case,
+            p.point.frequency_hz,
+            p.point.amplitude_m
+        );
+    }
+    let points: Vec<OscillationPoint> = file.points.iter().map(|p| p.point).collect();
+    Ok(OscillationMap::new(&points, file.port)?)
+}
+
 /// One FRF sweep of `system` with the optional measured spring and port damper.
 pub fn sweep(
     system: &AbsorberSystem,
     case: &FrfCase,
     spring: Option<&SpringTable>,
-    damper: Option<&PortDamper>,
+    damper: Option<&dyn AmplitudeDamper>,
 ) -> anyhow::Result<FrfSweep> {
     let f0 = case.model.frequency.force_amplitude_n;
     let options = SweepOptions {
@@ -153,12 +208,31 @@ pub fn print_summary(label: &str, s: &FrfSummary) {
     }
 }
 
-/// The `frf` subcommand.
-pub fn run(model: &Path, damping: Option<&Path>, out: &Path) -> anyhow::Result<()> {
+/// The `frf` subcommand: the port damper from a steady damping table (`damping`) or from an
+/// oscillating-flow map (`oscillation`), or the model's own linear damper.
+pub fn run(
+    model: &Path,
+    damping: Option<&Path>,
+    oscillation: Option<&Path>,
+    out: &Path,
+) -> anyhow::Result<()> {
     let case = FrfCase::read(model)?;
     let system = case.system()?;
-    let damper = damping.map(|p| load_damper(p, case.method)).transpose()?;
-    let main = sweep(&system, &case, case.spring.as_ref(), damper.as_ref())?;
+    let damper: Option<Box<dyn AmplitudeDamper>> = match (damping, oscillation) {
+        (Some(_), Some(_)) => {
+            return Err(CaseError {
+                key: "--oscillation".to_string(),
+                value: "given with --damping".to_string(),
+                allowed: "give one port damper: --damping (steady table) or --oscillation (map)"
+                    .to_string(),
+            }
+            .into())
+        }
+        (Some(p), None) => Some(Box::new(load_damper(p, case.method)?)),
+        (None, Some(p)) => Some(Box::new(load_map(p, &system)?)),
+        (None, None) => None,
+    };
+    let main = sweep(&system, &case, case.spring.as_ref(), damper.as_deref())?;
     let summary = frf_out::write(
         out,
         &main,
@@ -166,9 +240,10 @@ pub fn run(model: &Path, damping: Option<&Path>, out: &Path) -> anyhow::Result<(
         mode_shapes(&system)?,
     )?;
     let element = system.system().absorber_element();
-    let label = match &damper {
-        Some(_) => "CFD damping table".to_string(),
-        None => format!("c = {} N s/m", system.damping_n_s_m()[element]),
+    let label = match (&damper, oscillation) {
+        (Some(_), Some(_)) => "CFD oscillating-flow map".to_string(),
+        (Some(_), None) => "CFD damping table".to_string(),
+        (None, _) => format!("c = {} N s/m", system.damping_n_s_m()[element]),
     };
     let mut overlays = Vec::new();
     for &c in &case.overlay_damping_n_s_m {

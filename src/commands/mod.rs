@@ -4,6 +4,7 @@ pub mod compare;
 pub mod export_openfoam;
 pub mod frf;
 pub mod mesh;
+pub mod oscillate;
 pub mod run;
 pub mod solve;
 pub mod sweep;

@@ -51,8 +51,8 @@ pub fn summary(sweep: &FrfSweep, f0: f64) -> FrfSummary {
 
 /// Writes `frf.csv`: frequency, `alpha{i}1_mag` (m/N) and `alpha{i}1_phase_deg` for every DOF,
 /// for 3 DOF the displacement transmissibilities `T31_mag`, `T32_mag` (C.22),
-/// `force_transmissibility_mag` and `_phase_deg`, and the absorber damper actually used (N s/m) and its velocity
-/// amplitude (m/s).
+/// `force_transmissibility_mag` and `_phase_deg`, the absorber damper actually used (N s/m), its velocity
+/// amplitude (m/s) and the lever's port-fluid mass `m_B` (kg; from an oscillating-flow map it follows `L_eq`).
 pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
     let n = s.receptance.len();
     let mut head: Vec<String> = vec!["frequency_hz".to_string()];
@@ -69,6 +69,7 @@ pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
         "force_transmissibility_phase_deg".to_string(),
         "absorber_damping_n_s_m".to_string(),
         "damper_velocity_amplitude_m_s".to_string(),
+        "port_mass_kg".to_string(),
     ]);
     let mut text = head.join(",");
     text.push('\n');
@@ -93,6 +94,7 @@ pub fn write_csv(path: &Path, s: &FrfSweep) -> anyhow::Result<()> {
                 .copied()
                 .unwrap_or(0.0),
         );
+        row.push(s.port_mass_kg.get(k).copied().unwrap_or(f64::NAN));
         if row.iter().any(|v| !v.is_finite()) {
             anyhow::bail!("non-finite FRF value at {f} Hz: {row:?}");
         }

@@ -61,16 +61,7 @@ pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow:
     } else {
         mesh.cells.clone()
     };
-    let n = mesh.n_cells();
-    let mut u = Vec::with_capacity(3 * n);
-    let mut p_total = Vec::with_capacity(n);
-    let mut static_p = Vec::with_capacity(n);
-    for i in 0..n {
-        let (uz, ur) = (flow.u[Z].internal[i], flow.u[R].internal[i]);
-        u.extend_from_slice(&[ur, 0.0, sign * uz]);
-        static_p.push(flow.p.internal[i] - flow.static_pressure_offset_cell(density_kg_m3, i));
-        p_total.push(static_p[i] + 0.5 * density_kg_m3 * (uz * uz + ur * ur));
-    }
+    let [u, static_p, p_total] = flow_fields(flow, density_kg_m3, sign);
     let field = |name, components, values| vtu::CellField {
         name,
         components,
@@ -91,6 +82,46 @@ pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow:
     }
     vtu::write_vtu(path, &points, &cells, &fields)?;
     write_walls(&path.with_file_name(wall_file_name(path)), solved, &points)
+}
+
+/// `U` (VTK order (u_r, 0, sign u_z)), mean static `p` and `p_total` per cell of `flow`.
+fn flow_fields(flow: &solver::Flow, density_kg_m3: f64, sign: f64) -> [Vec<f64>; 3] {
+    let n = flow.p.internal.len();
+    let mut u = Vec::with_capacity(3 * n);
+    let mut p_total = Vec::with_capacity(n);
+    let mut static_p = Vec::with_capacity(n);
+    for i in 0..n {
+        let (uz, ur) = (flow.u[Z].internal[i], flow.u[R].internal[i]);
+        u.extend_from_slice(&[ur, 0.0, sign * uz]);
+        static_p.push(flow.p.internal[i] - flow.static_pressure_offset_cell(density_kg_m3, i));
+        p_total.push(static_p[i] + 0.5 * density_kg_m3 * (uz * uz + ur * ur));
+    }
+    [u, static_p, p_total]
+}
+
+/// Writes the cell fields of one phase of a periodic solve to `path` (.vtu): `U`, `p`, `p_total`
+/// as in [`write_fields`] and, in turbulent flow, `k`.
+pub fn write_phase_fields(
+    path: &Path,
+    mesh: &geometry::Mesh,
+    flow: &solver::Flow,
+    density_kg_m3: f64,
+) -> anyhow::Result<()> {
+    let [u, static_p, p_total] = flow_fields(flow, density_kg_m3, 1.0);
+    let field = |name, components, values| vtu::CellField {
+        name,
+        components,
+        values,
+    };
+    let mut fields = vec![
+        field("U", 3, &u),
+        field("p", 1, &static_p),
+        field("p_total", 1, &p_total),
+    ];
+    if let Some(k) = &flow.k {
+        fields.push(field("k", 1, &k.internal));
+    }
+    vtu::write_vtu(path, &mesh.points, &mesh.cells, &fields)
 }
 
 /// `fields.vtu` -> `walls.vtu`, `fields-03.vtu` -> `walls-03.vtu`.

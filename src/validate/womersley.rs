@@ -92,6 +92,8 @@ pub fn run(
         max_cycles: 60,
         phases: 0,
         probe_planes_m: Some([0.025, 0.055]),
+        // An order study needs the iteration error far below the discretisation error.
+        outer_tolerance: 1e-6,
     };
     let out = oscillation::oscillate(&case, &o, None, |_| {})?;
     let last = &out.records[out.records.len() - steps..];

@@ -26,7 +26,7 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::absorber::AbsorberSystem;
-use crate::damping::PortDamper;
+use crate::damping::AmplitudeDamper;
 use crate::error::DynamicsError;
 use crate::frf::{foundation_force_n, response};
 use crate::interp::TableRange;
@@ -97,8 +97,8 @@ pub struct SweepOptions<'a> {
     pub force_amplitude_n: f64,
     /// Measured absorber spring replacing the absorber's `k`.
     pub spring: Option<&'a SpringTable>,
-    /// Port damper replacing the absorber's `c`.
-    pub damper: Option<&'a PortDamper>,
+    /// Port damper replacing the absorber's `c` (from oscillating flow, also the lever's `m_B`).
+    pub damper: Option<&'a dyn AmplitudeDamper>,
     /// Fixed-point controls for the damper.
     pub iteration: IterationSettings,
 }
@@ -139,6 +139,7 @@ pub fn frf_sweep(
         receptance: vec![ResponseCurve::default(); n],
         force_transmissibility: ResponseCurve::default(),
         absorber_damping_n_s_m: Vec::with_capacity(freqs.len()),
+        port_mass_kg: Vec::with_capacity(freqs.len()),
         absorber_stiffness_n_m: Vec::with_capacity(freqs.len()),
         absorber_loss_factor: Vec::with_capacity(freqs.len()),
         damper_velocity_amplitude_m_s: Vec::with_capacity(freqs.len()),
@@ -166,12 +167,14 @@ pub fn frf_sweep(
         }
         let k = sys.absorber_stiffness_n_m();
         let mut c = sys.absorber_damping_n_s_m();
+        let mut port_mass = sys.lever().mass_kg;
         let mut range = TableRange::Inside;
         let mut iterations = 0;
         let solved: Result<DVector<C64>, DynamicsError> = match options.damper {
             Some(damper) => match iterate_damper(&sys, f, f0, damper, &options.iteration, warm) {
                 Ok(s) => {
                     c = s.damping_n_s_m;
+                    port_mass = s.port_mass_kg;
                     range = s.range;
                     iterations = s.iterations;
                     if s.converged {
@@ -198,13 +201,17 @@ pub fn frf_sweep(
                 DVector::from_element(n, C64::new(f64::NAN, f64::NAN))
             }
         };
-        let model = sys.with_damping(element, c)?.model()?;
+        let model = sys
+            .with_damping(element, c)?
+            .with_lever_mass(port_mass)?
+            .model()?;
         for (i, curve) in out.receptance.iter_mut().enumerate() {
             curve.push(x[i] / f0);
         }
         out.force_transmissibility
             .push(foundation_force_n(&model, omega, &x) / f0);
         out.absorber_damping_n_s_m.push(c);
+        out.port_mass_kg.push(port_mass);
         out.absorber_stiffness_n_m.push(k.re);
         out.absorber_loss_factor
             .push(if k.re > 0.0 { k.im / k.re } else { 0.0 });

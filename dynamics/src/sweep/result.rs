@@ -122,6 +122,9 @@ pub struct FrfSweep {
     pub force_transmissibility: ResponseCurve,
     /// The absorber damper used at each frequency.
     pub absorber_damping_n_s_m: Vec<f64>,
+    /// The lever's mass `m_B` (the port fluid's) used at each frequency: the system's own, or
+    /// `rho A_d L_eq` of an oscillating-flow map.
+    pub port_mass_kg: Vec<f64>,
     /// The absorber's storage stiffness at each frequency.
     pub absorber_stiffness_n_m: Vec<f64>,
     /// The absorber's loss factor at each frequency.

@@ -148,7 +148,7 @@ fn range_warnings(options: &SweepOptions, out: &mut FrfSweep) {
             first_hz: f[a],
             last_hz: f[b],
             max_velocity_m_s,
-            table_range_m_s: d.table().speed_range_m_s(),
+            table_range_m_s: d.speed_range_m_s(f[b]),
         });
     }
 }
