@@ -140,10 +140,10 @@ enum Command {
         /// Case file (TOML).
         case: PathBuf,
         /// Drive frequency F, Hz.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         frequency: Option<f64>,
         /// Relative displacement amplitude X, m.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         amplitude: Option<f64>,
         /// Cycles at most (the loop stops earlier once the cycles repeat).
         #[arg(long, default_value_t = portdamp::oscillation::MAX_CYCLES)]
@@ -165,10 +165,10 @@ enum Command {
         #[arg(long)]
         map: bool,
         /// Map frequencies, Hz (default 5, 10, 20, 40).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         frequencies: Vec<f64>,
         /// Map amplitudes, m (default: Keulegan-Carpenter numbers 1, 5 and 20 on the narrowest bore).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         amplitudes: Vec<f64>,
         /// Output directory.
         #[arg(long, default_value = "out")]

@@ -142,7 +142,7 @@ pub struct OscillationSummary {
     /// One-dimensional equivalent length of the port body, `int A_d / A(z) dz` (a pipe: its
     /// length), m: the inertance length without end corrections.
     pub bore_equivalent_length_m: f64,
-    /// `L_eq` of inviscid, irrotational flow on the case's mesh (the high-frequency, small-stroke
+    /// `L_eq` of inviscid, irrotational flow on the same mesh (the high-frequency, small-stroke
     /// limit, end effects included), m.
     pub potential_flow_equivalent_length_m: f64,
     /// Static pressure drop's first harmonic: in phase with the velocity, Pa s/m.
@@ -364,7 +364,12 @@ pub fn oscillate(
             .outline
             .bore_equivalent_length()
             .unwrap_or(case.outline.z_max()),
-        potential_flow_equivalent_length_m: potential_flow_equivalent_length(case, u_amp)?,
+        potential_flow_equivalent_length_m: potential_flow_equivalent_length(
+            case,
+            &mesh,
+            u_amp,
+            NON_ORTHOGONAL_CORRECTORS,
+        )?,
         dp_static_velocity_coefficient_pa_s_m: dp_c,
         dp_static_acceleration_coefficient_pa_s2_m: dp_m,
         quasi_steady_c_eq_n_s_m: quasi,
@@ -413,7 +418,12 @@ fn oscillation_mesh(case: &Case, u_amp: f64, w: f64) -> anyhow::Result<Mesh> {
     Ok(mesh)
 }
 
-/// The port fluid's equivalent length in inviscid, irrotational flow on the case's mesh at
+/// Non-orthogonal correctors of the potential-flow reference: on the coned designer ports b16-00
+/// (52-59 degree cones) and b16-03 (11-32 degrees) going from 16 to 32 correctors changes the
+/// equivalent length by 1e-4 and 1e-5 (`examples/potential_inertance.rs`).
+pub const NON_ORTHOGONAL_CORRECTORS: usize = 32;
+
+/// The port fluid's equivalent length in inviscid, irrotational flow on `mesh` at
 /// velocity scale `u_ref` (m/s): the limit of `L_eq` at high frequency and small stroke, end
 /// effects (the flow converging into and spreading out of the bore) included.
 ///
@@ -422,15 +432,20 @@ fn oscillation_mesh(case: &Case, u_amp: f64, w: f64) -> anyhow::Result<Mesh> {
 /// `M_tot U U'` and exert `M_tot U'`; the momentum balance leaves `F_z = (M_tot - P / U) U'` on
 /// the port, so `m_p = (2 T - P U) / U^2` and `L_eq = m_p / (rho A_d q (q - 1))`. A pipe has no
 /// port walls that carry the inertia; its limit is its own length, returned as such.
-pub fn potential_flow_equivalent_length(case: &Case, u_ref: f64) -> anyhow::Result<f64> {
+pub fn potential_flow_equivalent_length(
+    case: &Case,
+    mesh: &Mesh,
+    u_ref: f64,
+    correctors: usize,
+) -> anyhow::Result<f64> {
     if case.kind == GeometryKind::Pipe {
         return Ok(case.outline.z_max());
     }
-    let mesh = Mesh::build(&case.outline, &case.mesh_controls(u_ref))?;
+    let mesh = mesh.clone();
     let patches = pipeline::patch_conditions(case, &mesh, u_ref);
     let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
     let mut flow = solver.initial_flow(u_ref);
-    solver.potential_flow(&mut flow)?;
+    solver.potential_flow_corrected(&mut flow, correctors)?;
     let rho = case.fluid.density_kg_m3;
     let g = &solver.mesh.mesh;
     let (mut two_t, mut p) = (0.0, 0.0);

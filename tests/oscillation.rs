@@ -27,3 +27,244 @@ fn womersley_impedance_converges_at_second_order_in_time_and_space() {
         );
     }
 }
+
+mod common;
+
+use portdamp::case::Case;
+use portdamp::oscillation::{self, Oscillation};
+use portdamp::validate::battery::{self, BatteryModel, Point};
+use std::f64::consts::PI;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_portdamp");
+
+/// A designer port of the committed battery (laminar, closed ends) the oscillation was not tuned
+/// on: b16-01 is square-edged at both ends, b16-03 coned at both (32 and 11 degrees).
+fn designer_port(i: usize) -> Case {
+    let ports = battery::designer_ports(battery::SEED, battery::PORTS);
+    let point = Point {
+        port: i,
+        model: BatteryModel::Laminar,
+        reverse: false,
+        closed: true,
+    };
+    Case::from_toml(&ports[i].case_toml(&point)).unwrap()
+}
+
+/// The drive of `case` at Womersley number `wo` and Keulegan-Carpenter number `kc` on its bore.
+fn drive(case: &Case, wo: f64, kc: f64, steps: usize) -> Oscillation {
+    let d = case.port_diameter_m;
+    let omega = wo * wo * case.fluid.nu() / (0.25 * d * d);
+    Oscillation {
+        frequency_hz: omega / (2.0 * PI),
+        amplitude_m: kc * d / (2.0 * PI * oscillation::area_ratio(case)),
+        steps_per_cycle: steps,
+        max_cycles: oscillation::MAX_CYCLES,
+        phases: 0,
+        probe_planes_m: None,
+        outer_tolerance: oscillation::OUTER_TOLERANCE,
+    }
+}
+
+#[test]
+fn at_low_womersley_number_and_large_stroke_c_eq_is_the_steady_tables() {
+    // Wo = 1.5: the viscous layer fills the bore within a fifth of a cycle, and a stroke of 100
+    // bore diameters lets each jet form: the flow passes through the steady states, so c_eq is
+    // the steady table's energy-equivalent damping (the 5 %).
+    for i in [1, 3] {
+        let case = designer_port(i);
+        let o = drive(&case, 1.5, 100.0, 64);
+        let u = o.amplitude_m * 2.0 * PI * o.frequency_hz;
+        let speeds: Vec<f64> = oscillation::QUASI_STEADY_FRACTIONS
+            .iter()
+            .map(|f| f * u)
+            .collect();
+        let (table, _) = oscillation::steady_table(&case, &speeds).unwrap();
+        let s = oscillation::oscillate(&case, &o, Some(&table), |_| {})
+            .unwrap()
+            .summary;
+        assert!(s.cycles_repeat, "port {i}: cycles did not repeat");
+        let ratio = s.c_eq_ratio_to_quasi_steady.unwrap();
+        assert!(
+            (ratio - 1.0).abs() < 0.05,
+            "port {i}: c_eq / quasi-steady = {ratio}"
+        );
+    }
+}
+
+#[test]
+fn at_high_womersley_number_and_small_stroke_l_eq_tends_to_potential_flows() {
+    // KC = 0.1: no jet forms; the Stokes layers (sqrt(2) / Wo of the radius) are all that
+    // separates the flow from potential flow, so L_eq approaches the inviscid value (non-orthogonal
+    // corrected Laplace solve on the same mesh) as 1/Wo.
+    for i in [1, 3] {
+        let case = designer_port(i);
+        let gap = |wo: f64| {
+            let s = oscillation::oscillate(&case, &drive(&case, wo, 0.1, 64), None, |_| {})
+                .unwrap()
+                .summary;
+            assert!(s.cycles_repeat, "port {i} Wo {wo}: cycles did not repeat");
+            s.equivalent_length_m / s.potential_flow_equivalent_length_m - 1.0
+        };
+        let (g100, g400) = (gap(100.0), gap(400.0));
+        assert!(
+            g100 > 0.0 && g100 < 0.03,
+            "port {i}: L_eq {g100:+.4} off potential flow at Wo 100"
+        );
+        assert!(
+            g400 > 0.0 && g400 < 0.6 * g100,
+            "port {i}: L_eq {g400:+.4} off potential flow at Wo 400 (Wo 100: {g100:+.4})"
+        );
+    }
+}
+
+fn run(args: &[&str]) -> (i32, String) {
+    let o = Command::new(BIN).args(args).output().unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn oscillate_writes_the_history_the_summary_the_loop_and_the_phases() {
+    let dir = common::scratch("oscillation", "files");
+    let case = dir.join("case.toml");
+    let ports = battery::designer_ports(battery::SEED, battery::PORTS);
+    let point = Point {
+        port: 5,
+        model: BatteryModel::Laminar,
+        reverse: false,
+        closed: true,
+    };
+    std::fs::write(&case, ports[5].case_toml(&point)).unwrap();
+    let out = dir.join("out");
+    let (code, err) = run(&[
+        "oscillate",
+        case.to_str().unwrap(),
+        "--frequency",
+        "0.5",
+        "--amplitude",
+        "2e-3",
+        "--steps-per-cycle",
+        "32",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let head: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    for column in [
+        "time_s",
+        "velocity_m_s",
+        "dp_static_pa",
+        "dp_total_pa",
+        "force_z_n",
+    ] {
+        assert!(
+            head.contains(&column),
+            "history.csv lacks {column}: {head:?}"
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("oscillate.json")).unwrap())
+            .unwrap();
+    for key in [
+        "frequency_hz",
+        "amplitude_m",
+        "cycles",
+        "cycle_energy_change",
+        "dissipated_energy_j",
+        "c_eq_n_s_m",
+        "equivalent_length_m",
+        "quasi_steady_c_eq_n_s_m",
+        "womersley_number",
+        "keulegan_carpenter_number",
+    ] {
+        assert!(
+            json[key].as_f64().is_some_and(f64::is_finite),
+            "oscillate.json: {key} = {}",
+            json[key]
+        );
+    }
+    // One row per time step; velocity = X w cos(w t), the relative motion's derivative.
+    let cycles = json["cycles"].as_u64().unwrap() as usize;
+    assert_eq!(history.lines().count(), 1 + 32 * cycles);
+    let w = 2.0 * PI * 0.5;
+    for line in history.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!((v[2] - 2e-3 * w * (w * v[0]).cos()).abs() < 1e-12, "{line}");
+    }
+    // c_eq is the energy per cycle over pi w X^2 (its definition).
+    let e = json["dissipated_energy_j"].as_f64().unwrap();
+    let c = json["c_eq_n_s_m"].as_f64().unwrap();
+    assert!((c / (e / (PI * w * 4e-6)) - 1.0).abs() < 1e-12);
+    let pvd = std::fs::read_to_string(out.join("phases.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), oscillation::PHASES);
+    for f in [
+        "loop.svg",
+        "force-history.svg",
+        "quasi-steady.csv",
+        "phases/fields-00.vtu",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn bad_drives_and_wall_functions_are_refused_with_exit_code_2() {
+    let case = format!("{}/cases/seed-sudden.toml", env!("CARGO_MANIFEST_DIR"));
+    let out = common::scratch("oscillation", "bad");
+    let out = out.to_str().unwrap();
+    for (args, key) in [
+        (
+            vec![
+                "--frequency",
+                "-5",
+                "--amplitude",
+                "1e-4",
+                "--model",
+                "k-omega-sst",
+            ],
+            "--frequency",
+        ),
+        (
+            vec![
+                "--frequency",
+                "20",
+                "--amplitude",
+                "0",
+                "--model",
+                "k-omega-sst",
+            ],
+            "--amplitude",
+        ),
+        (
+            vec!["--frequency", "20", "--amplitude", "1e-4"],
+            "flow.model",
+        ),
+        (
+            vec![
+                "--frequency",
+                "20",
+                "--amplitude",
+                "1e-4",
+                "--model",
+                "k-omega",
+            ],
+            "flow.model",
+        ),
+        (
+            vec!["--amplitude", "1e-4", "--model", "laminar"],
+            "--frequency",
+        ),
+    ] {
+        let mut all = vec!["oscillate", case.as_str(), "--out", out, "--quiet"];
+        all.extend(args.iter().copied());
+        let (code, err) = run(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(key), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new(out).join("oscillate.json").exists());
+}

@@ -373,6 +373,22 @@ fn map(case: &Case, o: &Options) -> anyhow::Result<()> {
     } else {
         o.frequencies_hz.clone()
     };
+    for (key, values, top) in [
+        ("--frequencies", &frequencies, 1e4),
+        ("--amplitudes", &amplitudes, 1.0),
+    ] {
+        if let Some(v) = values
+            .iter()
+            .find(|v| !(v.is_finite() && **v > 0.0 && **v <= top))
+        {
+            return Err(CaseError {
+                key: key.to_string(),
+                value: v.to_string(),
+                allowed: format!("every value must be positive and at most {top} (Hz or m)"),
+            }
+            .into());
+        }
+    }
     let grid: Vec<Oscillation> = frequencies
         .iter()
         .flat_map(|&f| {
