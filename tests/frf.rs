@@ -207,6 +207,8 @@ fn default_job_writes_both_ports_and_the_report() {
         "isolation frequency",
         "notch floor set by",
         "force-transmissibility.svg",
+        "| oscillating (`cases/maps/seed-sudden-sst.json`) |",
+        "| quasi-steady (`cases/maps/seed-conical-sst.json`) |",
     ] {
         assert!(
             report.contains(needle),
@@ -218,6 +220,8 @@ fn default_job_writes_both_ports_and_the_report() {
         "conical/damping.csv",
         "frf-sudden/frf.csv",
         "frf-conical/summary.json",
+        "frf-sudden-oscillating/frf.csv",
+        "frf-conical-quasi-steady/summary.json",
         "force-transmissibility.svg",
         "alpha31.svg",
     ] {

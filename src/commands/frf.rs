@@ -44,22 +44,48 @@ struct MapPoint {
     #[serde(flatten)]
     point: OscillationPoint,
     cycles_repeat: bool,
+    quasi_steady_c_eq_n_s_m: Option<f64>,
+}
+
+/// Which damper a map gives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapDamper {
+    /// The oscillating flow's `c_eq(X, F)` and `L_eq(X, F)`.
+    Oscillating,
+    /// The quasi-steady assumption on the same grid: the steady table's energy-equivalent
+    /// `c_eq` and the bore-equivalent length (the port fluid's inertia without end effects).
+    QuasiSteady,
 }
 
 /// Loads an oscillating-flow `map.json` as the port's damper and tuning mass, checking that its
 /// port is the one of `system`'s lever (the area ratio `q` within 1e-6).
 pub fn load_map(path: &Path, system: &AbsorberSystem) -> anyhow::Result<OscillationMap> {
-    let bad = |allowed: String| CaseError {
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
         key: "--oscillation".to_string(),
         value: path.display().to_string(),
+        allowed: format!("must be a readable map.json written by `portdamp oscillate --map` ({e})"),
+    })?;
+    parse_map(
+        &text,
+        &path.display().to_string(),
+        system,
+        MapDamper::Oscillating,
+    )
+}
+
+/// The map of `text` (named `source` in messages) as `which` damper of `system`'s port.
+pub fn parse_map(
+    text: &str,
+    source: &str,
+    system: &AbsorberSystem,
+    which: MapDamper,
+) -> anyhow::Result<OscillationMap> {
+    let bad = |allowed: String| CaseError {
+        key: "--oscillation".to_string(),
+        value: source.to_string(),
         allowed,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        bad(format!(
-            "must be a readable map.json written by `portdamp oscillate --map` ({e})"
-        ))
-    })?;
-    let file: MapFile = serde_json::from_str(&text).map_err(|e| {
+    let file: MapFile = serde_json::from_str(text).map_err(|e| {
         bad(format!(
             "must be a map.json written by `portdamp oscillate --map` ({e})"
         ))
@@ -74,14 +100,26 @@ pub fn load_map(path: &Path, system: &AbsorberSystem) -> anyhow::Result<Oscillat
     }
     for p in file.points.iter().filter(|p| !p.cycles_repeat) {
         eprintln!(
-            "warning: {}: the map point of {} at {} Hz, {} m did not repeat its cycles",
-            path.display(),
-            file.case,
-            p.point.frequency_hz,
-            p.point.amplitude_m
+            "warning: {source}: the map point of {} at {} Hz, {} m did not repeat its cycles",
+            file.case, p.point.frequency_hz, p.point.amplitude_m
         );
     }
-    let points: Vec<OscillationPoint> = file.points.iter().map(|p| p.point).collect();
+    let points: Vec<OscillationPoint> = match which {
+        MapDamper::Oscillating => file.points.iter().map(|p| p.point).collect(),
+        MapDamper::QuasiSteady => file
+            .points
+            .iter()
+            .map(|p| {
+                Ok(OscillationPoint {
+                    c_eq_n_s_m: p.quasi_steady_c_eq_n_s_m.ok_or_else(|| {
+                        bad("must hold quasi_steady_c_eq_n_s_m at every point (run oscillate --map without --no-quasi-steady)".to_string())
+                    })?,
+                    equivalent_length_m: file.port.port_length_m,
+                    ..p.point
+                })
+            })
+            .collect::<Result<_, CaseError>>()?,
+    };
     Ok(OscillationMap::new(&points, file.port)?)
 }
 

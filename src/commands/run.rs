@@ -2,10 +2,15 @@
 //! ports (`cases/seed-sudden.toml`, `cases/seed-conical.toml`), feeds each damping table into the
 //! 3-DOF screen-on-absorber model (`cases/screen-absorber.toml`: lever from the port geometry,
 //! measured appendix G spring), and writes both ports' FRFs side by side with a `report.md`.
+//! From each port's embedded oscillating-flow map (`cases/maps/`) it also solves the FRF with the
+//! oscillating flow's damping and port inertia, and with the quasi-steady assumption on the
+//! same model and grid, and reports the notch and isolation frequency both ways.
 
 use crate::case::Case;
-use crate::cases::{EMBEDDED, SCREEN_MODEL};
-use crate::commands::frf::{mode_shapes, plot, print_summary, sweep as frf_sweep};
+use crate::cases::{EMBEDDED, EMBEDDED_MAPS, SCREEN_MODEL};
+use crate::commands::frf::{
+    mode_shapes, parse_map, plot, print_summary, sweep as frf_sweep, MapDamper,
+};
 use crate::commands::sweep::{report as sweep_report, sweep, write_sweep};
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
@@ -22,6 +27,46 @@ struct PortResult {
     table: DampingJson,
     frf: FrfSweep,
     summary: FrfSummary,
+    /// From the embedded map: (quasi-steady, oscillating) FRF figures and the map's source.
+    oscillating: Option<([WayResult; 2], &'static str)>,
+}
+
+/// The notch of one FRF of the oscillating-flow comparison.
+struct WayResult {
+    notch: Option<dynamics::sweep::Notch>,
+    /// `sqrt(k / (m_B q (q - 1))) / 2 pi` with the spring and the port-fluid mass at the notch.
+    isolation_frequency_hz: Option<f64>,
+    /// The port-fluid mass at the notch, kg.
+    port_mass_kg: Option<f64>,
+}
+
+/// The notch figures of `frf` on `system`'s lever: the isolation frequency is the fixed point
+/// `f = sqrt(k(f) / (m_B q (q - 1))) / 2 pi` with the port-fluid mass at the notch and the measured
+/// spring (its own constant `k` without one), as the sweep's own isolation frequency is.
+fn way(
+    frf: &FrfSweep,
+    summary: &FrfSummary,
+    system: &dynamics::AbsorberSystem,
+    spring: Option<&dynamics::SpringTable>,
+) -> WayResult {
+    let q = system.lever().ratio;
+    let at = summary.notch.as_ref().map(|n| n.index);
+    let port_mass_kg = at.and_then(|i| frf.port_mass_kg.get(i).copied());
+    let isolation_frequency_hz = at.zip(port_mass_kg).map(|(i, m)| {
+        let k = |f: f64| {
+            spring.map_or(system.absorber_stiffness_n_m().re, |s| {
+                s.at(f).complex_stiffness_n_m().re
+            })
+        };
+        let fa = |f: f64| (k(f) / (m * q * (q - 1.0))).sqrt() / (2.0 * std::f64::consts::PI);
+        // k(f) rises slowly with f: the iteration contracts within a few steps.
+        (0..100).fold(frf.frequency_hz[i], |f, _| fa(f))
+    });
+    WayResult {
+        notch: summary.notch,
+        isolation_frequency_hz,
+        port_mass_kg,
+    }
 }
 
 /// The `run` subcommand.
@@ -53,12 +98,34 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
             mode_shapes(&system)?,
         )?;
         print_summary(&format!("{} port", case.name), &summary);
+        let mut oscillating = None;
+        if let Some((_, source, text)) = EMBEDDED_MAPS.iter().find(|m| m.0 == file) {
+            let mut ways = Vec::new();
+            for (which, tag) in [
+                (MapDamper::QuasiSteady, "quasi-steady"),
+                (MapDamper::Oscillating, "oscillating"),
+            ] {
+                let map = parse_map(text, source, &system, which)?;
+                let f = frf_sweep(&system, &model, model.spring.as_ref(), Some(&map))?;
+                let s = frf_out::write(
+                    &out.join(format!("frf-{}-{tag}", case.name)),
+                    &f,
+                    model.model.frequency.force_amplitude_n,
+                    mode_shapes(&system)?,
+                )?;
+                print_summary(&format!("{} port, {tag} map", case.name), &s);
+                ways.push(way(&f, &s, &system, model.spring.as_ref()));
+            }
+            let [qs, osc]: [WayResult; 2] = ways.try_into().ok().expect("two ways");
+            oscillating = Some(([qs, osc], *source));
+        }
         ports.push(PortResult {
             name: case.name.clone(),
             ends: case.flow.ends,
             table,
             frf,
             summary,
+            oscillating,
         });
     }
     let runs: Vec<(String, &FrfSweep)> = ports
@@ -132,6 +199,33 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
                 "| {} | {:.4e} | {:.4e} | {fa} | no notch found | | | | |\n",
                 p.name, p.table.c_lin_n_s_m, p.table.c_quad_n_s2_m2
             )),
+        }
+    }
+    r.push('\n');
+    r.push_str("Oscillating flow against the quasi-steady assumption, both from the embedded k-omega SST map of each port \
+                (`portdamp oscillate --map`: c_eq(X, F) and the port fluid's L_eq(X, F), interpolated in amplitude and \
+                frequency; quasi-steady: the steady table's energy-equivalent c_eq and the bore-equivalent length). \
+                FRFs in `frf-<port>-oscillating/` and `frf-<port>-quasi-steady/`.\n\n");
+    r.push_str("| port | way | notch at [Hz] | notch depth abs(F_o/F_0) | isolation frequency [Hz] | port-fluid mass m_B [kg] |\n|---|---|---|---|---|---|\n");
+    for p in ports {
+        let Some((ways, source)) = &p.oscillating else {
+            continue;
+        };
+        for (w, name) in ways.iter().zip(["quasi-steady", "oscillating"]) {
+            let num = |x: Option<f64>, digits: usize| {
+                x.map_or("none".to_string(), |v| format!("{v:.digits$}"))
+            };
+            r.push_str(&format!(
+                "| {} | {name} (`{source}`) | {} | {} | {} | {} |\n",
+                p.name,
+                num(w.notch.as_ref().map(|n| n.frequency_hz), 3),
+                w.notch.as_ref().map_or("none".to_string(), |n| format!(
+                    "{:.4e}",
+                    n.force_transmissibility
+                )),
+                num(w.isolation_frequency_hz, 3),
+                num(w.port_mass_kg, 5),
+            ));
         }
     }
     r.push('\n');
