@@ -72,7 +72,9 @@ pub const STEPS_PER_CYCLE: usize = 128;
 /// 1e-5 (the iteration error stays below the time error of [`STEPS_PER_CYCLE`]).
 pub const OUTER_TOLERANCE: f64 = 1e-3;
 
-/// Outer iterations a step may take at most.
+/// Outer iterations a step may take at most. SST steps of the seed sudden port at KC 20 reach
+/// it with residuals up to 8e-2; with 60 (41 taken on average, the largest residual 9e-3) c_eq
+/// moved by 0.02 % and L_eq by 0.04 % (10 Hz; `examples/oscillate_study.rs`).
 pub const OUTER_CORRECTORS: usize = 20;
 
 /// Cycles at most unless asked otherwise.

@@ -96,7 +96,7 @@ fn at_low_womersley_number_and_large_stroke_c_eq_is_the_steady_tables() {
 fn at_high_womersley_number_and_small_stroke_l_eq_tends_to_potential_flows() {
     // KC = 0.1: no jet forms; the Stokes layers (sqrt(2) / Wo of the radius) are all that
     // separates the flow from potential flow, so L_eq approaches the inviscid value (non-orthogonal
-    // corrected Laplace solve on the same mesh) as 1/Wo.
+    // corrected Laplace solve on the same mesh) as Wo grows.
     for i in [1, 3] {
         let case = designer_port(i);
         let gap = |wo: f64| {

@@ -152,6 +152,18 @@ fn warn(case: &Case, s: &OscillationSummary) {
             oscillation::ENERGY_TOLERANCE
         );
     }
+    if s.max_step_residual > oscillation::OUTER_TOLERANCE {
+        eprintln!(
+            "note: {} at {} Hz, {} m: steps of the last cycle reached the {}-corrector limit with residuals up to {:.2e} \
+             (tolerance {}); on the seed port three times the correctors moved c_eq by 0.02 %",
+            case.name,
+            s.frequency_hz,
+            s.amplitude_m,
+            oscillation::OUTER_CORRECTORS,
+            s.max_step_residual,
+            oscillation::OUTER_TOLERANCE
+        );
+    }
     // A third of the Stokes layer: the first cell centre then lies at a sixth of it.
     if s.wall_cell_m > s.stokes_layer_m / 3.0 {
         eprintln!(
