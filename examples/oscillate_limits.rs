@@ -4,7 +4,7 @@
 //! quasi-steady table and L_eq against the potential-flow limit.
 
 use portdamp::oscillation::{self, Oscillation};
-use portdamp::validate::battery::{self, BatteryModel, Point};
+use portdamp::validate::battery::{self, Point};
 use std::f64::consts::PI;
 
 fn main() -> anyhow::Result<()> {
@@ -13,12 +13,7 @@ fn main() -> anyhow::Result<()> {
     let (i, wo, kc): (usize, f64, f64) = (a[0].parse()?, a[1].parse()?, a[2].parse()?);
     let steps: usize = a.get(3).map_or(Ok(128), |s| s.parse())?;
     let ports = battery::designer_ports(battery::SEED, battery::PORTS);
-    let point = Point {
-        port: i,
-        model: BatteryModel::Laminar,
-        reverse: false,
-        closed: true,
-    };
+    let point = Point::laminar_closed(i);
     let mut case = portdamp::case::Case::from_toml(&ports[i].case_toml(&point))?;
     if let Some(n) = a.get(4) {
         case.mesh.radial_cells = n.parse()?;

@@ -1,18 +1,13 @@
 //! Potential-flow equivalent length of a designer port against the non-orthogonal correctors:
 //! `cargo run --release --example potential_inertance -- PORT [RADIAL_CELLS]`.
 
-use portdamp::validate::battery::{self, BatteryModel, Point};
+use portdamp::validate::battery::{self, Point};
 
 fn main() -> anyhow::Result<()> {
     let a: Vec<String> = std::env::args().skip(1).collect();
     let i: usize = a.first().map_or(Ok(3), |s| s.parse())?;
     let ports = battery::designer_ports(battery::SEED, battery::PORTS);
-    let point = Point {
-        port: i,
-        model: BatteryModel::Laminar,
-        reverse: false,
-        closed: true,
-    };
+    let point = Point::laminar_closed(i);
     let mut case = portdamp::case::Case::from_toml(&ports[i].case_toml(&point))?;
     if let Some(n) = a.get(1) {
         case.mesh.radial_cells = n.parse()?;

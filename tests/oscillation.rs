@@ -32,7 +32,7 @@ mod common;
 
 use portdamp::case::Case;
 use portdamp::oscillation::{self, Oscillation};
-use portdamp::validate::battery::{self, BatteryModel, Point};
+use portdamp::validate::battery::{self, Point};
 use std::f64::consts::PI;
 use std::process::Command;
 
@@ -42,12 +42,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_portdamp");
 /// on: b16-01 is square-edged at both ends, b16-03 coned at both (32 and 11 degrees).
 fn designer_port(i: usize) -> Case {
     let ports = battery::designer_ports(battery::SEED, battery::PORTS);
-    let point = Point {
-        port: i,
-        model: BatteryModel::Laminar,
-        reverse: false,
-        closed: true,
-    };
+    let point = Point::laminar_closed(i);
     Case::from_toml(&ports[i].case_toml(&point)).unwrap()
 }
 
@@ -131,12 +126,7 @@ fn oscillate_writes_the_history_the_summary_the_loop_and_the_phases() {
     let dir = common::scratch("oscillation", "files");
     let case = dir.join("case.toml");
     let ports = battery::designer_ports(battery::SEED, battery::PORTS);
-    let point = Point {
-        port: 5,
-        model: BatteryModel::Laminar,
-        reverse: false,
-        closed: true,
-    };
+    let point = Point::laminar_closed(5);
     std::fs::write(&case, ports[5].case_toml(&point)).unwrap();
     let out = dir.join("out");
     let (code, err) = run(&[

@@ -85,32 +85,9 @@ impl SimpleSolver {
         Ok(())
     }
 
-    /// Replaces the velocity and flux of `flow` by the potential flow with its boundary fluxes.
+    /// Replaces the velocity and flux of `flow` by the potential flow with its boundary fluxes
+    /// (the orthogonal Laplacian only: a starting field).
     pub fn potential_flow(&mut self, flow: &mut Flow) -> Result<(), SolverError> {
-        let mesh = &self.mesh;
-        let g = &mesh.mesh;
-        let ni = mesh.n_internal();
-        let rho = self.fluid.density_kg_m3;
-        // Fixed boundary fluxes only: internal faces and pressure-driven boundaries start at 0.
-        let mut phi = flow.phi.clone();
-        for f in 0..g.n_faces() {
-            if f < ni || self.pressure_driven[f - ni] {
-                phi[f] = 0.0;
-            }
-        }
-        let gamma = vec![rho; g.n_faces()];
-        let potential = self.solve_correction(&flow.p, &gamma, &mut phi, "potential", true)?;
-        let (mesh, g) = (&self.mesh, &self.mesh.mesh);
-        let grad = green_gauss(mesh, &potential);
-        for c in [Z, R] {
-            for i in 0..g.n_cells() {
-                flow.u[c].internal[i] = -grad[i][c];
-            }
-            flow.u[c].update_boundary(mesh);
-        }
-        flow.phi = phi;
-        self.previous = None;
-        self.grad_u = None;
-        Ok(())
+        self.potential_flow_corrected(flow, 0)
     }
 }

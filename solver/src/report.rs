@@ -124,26 +124,43 @@ pub fn plane_pressure_force_z(mesh: &FvMesh, flow: &Flow, kind: PatchKind) -> f6
     })
 }
 
-/// Total pressure on the internal face plane `z = const` nearest `z_m` weighted by the signed
-/// axial mass flux, Pa, with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
-pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
+/// The internal axial faces (|n_z| = 1) of the face plane `z = const` nearest `z_m`, with the
+/// plane's z (m); `None` without axial internal faces.
+fn plane_faces(mesh: &FvMesh, z_m: f64) -> Option<(f64, Vec<usize>)> {
     let g = &mesh.mesh;
-    let ni = mesh.n_internal();
     let axial = |f: usize| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12;
+    let ni = mesh.n_internal();
     let z_plane = (0..ni)
         .filter(|&f| axial(f))
         .map(|f| g.face_centre[f][Z])
         .min_by(|a, b| (a - z_m).abs().total_cmp(&(b - z_m).abs()))?;
+    let faces = (0..ni)
+        .filter(|&f| axial(f) && g.face_centre[f][Z] == z_plane)
+        .collect();
+    Some((z_plane, faces))
+}
+
+/// Mean static pressure `p - 2/3 rho k` interpolated to internal face `f`, Pa.
+fn face_static_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, f: usize) -> f64 {
+    let (o, n) = (mesh.mesh.owner[f], mesh.mesh.neighbour[f]);
+    mesh.interpolate(
+        f,
+        flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
+        flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
+    )
+}
+
+/// Total pressure on the internal face plane `z = const` nearest `z_m` weighted by the signed
+/// axial mass flux, Pa, with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
+pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
+    let g = &mesh.mesh;
+    let (z_plane, faces) = plane_faces(mesh, z_m)?;
     let (mut pm, mut m) = (0.0, 0.0);
-    for f in (0..ni).filter(|&f| axial(f) && g.face_centre[f][Z] == z_plane) {
+    for f in faces {
         let (o, n) = (g.owner[f], g.neighbour[f]);
         let uz = mesh.interpolate(f, flow.u[Z].internal[o], flow.u[Z].internal[n]);
         let ur = mesh.interpolate(f, flow.u[R].internal[o], flow.u[R].internal[n]);
-        let p = mesh.interpolate(
-            f,
-            flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
-            flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
-        );
+        let p = face_static_pressure(mesh, flow, rho, f);
         let w = flow.phi[f] * g.face_normal[f][Z].signum();
         pm += (p + 0.5 * rho * (uz * uz + ur * ur)) * w;
         m += w;
@@ -154,23 +171,11 @@ pub fn plane_total_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> O
 /// Area-averaged mean static pressure on the internal face plane `z = const` nearest `z_m`, Pa,
 /// with that plane's z (m). Only planes of axial faces qualify (|n_z| = 1).
 pub fn plane_static_pressure(mesh: &FvMesh, flow: &Flow, rho: f64, z_m: f64) -> Option<(f64, f64)> {
-    let g = &mesh.mesh;
-    let ni = mesh.n_internal();
-    let axial = |f: usize| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12;
-    let z_plane = (0..ni)
-        .filter(|&f| axial(f))
-        .map(|f| g.face_centre[f][Z])
-        .min_by(|a, b| (a - z_m).abs().total_cmp(&(b - z_m).abs()))?;
+    let (z_plane, faces) = plane_faces(mesh, z_m)?;
     let (mut pa, mut a) = (0.0, 0.0);
-    for f in (0..ni).filter(|&f| axial(f) && g.face_centre[f][Z] == z_plane) {
-        let (o, n) = (g.owner[f], g.neighbour[f]);
-        let p = mesh.interpolate(
-            f,
-            flow.p.internal[o] - flow.static_pressure_offset_cell(rho, o),
-            flow.p.internal[n] - flow.static_pressure_offset_cell(rho, n),
-        );
-        pa += p * g.face_area[f];
-        a += g.face_area[f];
+    for f in faces {
+        pa += face_static_pressure(mesh, flow, rho, f) * mesh.mesh.face_area[f];
+        a += mesh.mesh.face_area[f];
     }
     (a > 0.0).then(|| (z_plane, pa / a))
 }

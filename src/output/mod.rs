@@ -61,17 +61,13 @@ pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow:
     } else {
         mesh.cells.clone()
     };
-    let [u, static_p, p_total] = flow_fields(flow, density_kg_m3, sign);
+    let arrays = flow_fields(flow, density_kg_m3, sign);
+    let mut fields = flow_cell_fields(&arrays);
     let field = |name, components, values| vtu::CellField {
         name,
         components,
         values,
     };
-    let mut fields = vec![
-        field("U", 3, &u),
-        field("p", 1, &static_p),
-        field("p_total", 1, &p_total),
-    ];
     let nu_t: Vec<f64>;
     if let Some(model) = &solved.solver.turbulence {
         nu_t = model.mu_t().iter().map(|m| m / density_kg_m3).collect();
@@ -99,6 +95,20 @@ fn flow_fields(flow: &solver::Flow, density_kg_m3: f64, sign: f64) -> [Vec<f64>;
     [u, static_p, p_total]
 }
 
+/// `U`, `p` and `p_total` of [`flow_fields`]'s arrays as VTU cell fields.
+fn flow_cell_fields(arrays: &[Vec<f64>; 3]) -> Vec<vtu::CellField<'_>> {
+    ["U", "p", "p_total"]
+        .into_iter()
+        .zip(arrays)
+        .zip([3, 1, 1])
+        .map(|((name, values), components)| vtu::CellField {
+            name,
+            components,
+            values,
+        })
+        .collect()
+}
+
 /// Writes the cell fields of one phase of a periodic solve to `path` (.vtu): `U`, `p`, `p_total`
 /// as in [`write_fields`] and, in turbulent flow, `k`.
 pub fn write_phase_fields(
@@ -107,19 +117,14 @@ pub fn write_phase_fields(
     flow: &solver::Flow,
     density_kg_m3: f64,
 ) -> anyhow::Result<()> {
-    let [u, static_p, p_total] = flow_fields(flow, density_kg_m3, 1.0);
-    let field = |name, components, values| vtu::CellField {
-        name,
-        components,
-        values,
-    };
-    let mut fields = vec![
-        field("U", 3, &u),
-        field("p", 1, &static_p),
-        field("p_total", 1, &p_total),
-    ];
+    let arrays = flow_fields(flow, density_kg_m3, 1.0);
+    let mut fields = flow_cell_fields(&arrays);
     if let Some(k) = &flow.k {
-        fields.push(field("k", 1, &k.internal));
+        fields.push(vtu::CellField {
+            name: "k",
+            components: 1,
+            values: &k.internal,
+        });
     }
     vtu::write_vtu(path, &mesh.points, &mesh.cells, &fields)
 }

@@ -184,6 +184,19 @@ pub struct Point {
     pub closed: bool,
 }
 
+impl Point {
+    /// The laminar solve of `port` with closed ends, forward: where the oscillating-flow checks
+    /// start from.
+    pub fn laminar_closed(port: usize) -> Point {
+        Point {
+            port,
+            model: BatteryModel::Laminar,
+            reverse: false,
+            closed: true,
+        }
+    }
+}
+
 impl DesignerPort {
     /// The relative velocity (m/s, signed) of a point: port velocity `Re nu / d` times the area ratio.
     pub fn velocity(&self, p: &Point) -> f64 {
