@@ -198,7 +198,8 @@ impl SimpleSolver {
             levels = self.levels_of(&flow, Some(levels));
             let in_cycle = step % n;
             if phase_steps.contains(&in_cycle) {
-                let phase = 360.0 * ((t / controls.period_s).fract());
+                // The drive's phase in degrees, rounded to 1e-6 so that a whole period reads 0.
+                let phase = ((360.0 * (t / controls.period_s).fract()) * 1e6).round() / 1e6 % 360.0;
                 phase_flows.push((phase, flow.clone()));
             }
             if in_cycle == 0 {
