@@ -13,12 +13,12 @@ fn main() -> anyhow::Result<()> {
         case.mesh.radial_cells = n.parse()?;
     }
     let mesh = geometry::Mesh::build(&case.outline, &case.mesh_controls(0.01))?;
+    let cells = mesh.n_cells();
+    let mut solver = portdamp::pipeline::solver_on_mesh(&case, mesh, 0.01)?;
     for k in [0, 1, 2, 3, 5, 8, 16, 32] {
-        let l = portdamp::oscillation::potential_flow_equivalent_length(&case, &mesh, 0.01, k)?;
-        println!(
-            "port {i} cells {} correctors {k}: L_eq {l:.7e} m",
-            mesh.n_cells()
-        );
+        let l =
+            portdamp::oscillation::potential_flow_equivalent_length(&case, &mut solver, 0.01, k)?;
+        println!("port {i} cells {cells} correctors {k}: L_eq {l:.7e} m");
     }
     Ok(())
 }

@@ -270,12 +270,10 @@ pub fn oscillate(
     let w = 2.0 * PI * o.frequency_hz;
     let u_amp = o.amplitude_m * w;
     let mesh = oscillation_mesh(case, u_amp, w)?;
-    let patches = pipeline::patch_conditions(case, &mesh, u_amp);
-    let mut solver =
-        SimpleSolver::new(FvMesh::new(mesh.clone()), case.fluid, case.solver, patches)?;
-    if let Some(model) = case.flow.model.turbulence() {
-        solver.enable_turbulence(model, pipeline::inlet_turbulence_of(case, u_amp));
-    }
+    let mut solver = pipeline::solver_on_mesh(case, mesh.clone(), u_amp)?;
+    // While the patches are at the amplitude: the inviscid limit on the same mesh.
+    let l_pot =
+        potential_flow_equivalent_length(case, &mut solver, u_amp, NON_ORTHOGONAL_CORRECTORS)?;
     // Turbulent: start from the potential flow's turbulence at the amplitude, then from rest.
     let mut flow = pipeline::starting_flow(case, &mut solver, u_amp)?;
     let rest = solver.initial_flow(0.0);
@@ -366,12 +364,7 @@ pub fn oscillate(
             .outline
             .bore_equivalent_length()
             .unwrap_or(case.outline.z_max()),
-        potential_flow_equivalent_length_m: potential_flow_equivalent_length(
-            case,
-            &mesh,
-            u_amp,
-            NON_ORTHOGONAL_CORRECTORS,
-        )?,
+        potential_flow_equivalent_length_m: l_pot,
         dp_static_velocity_coefficient_pa_s_m: dp_c,
         dp_static_acceleration_coefficient_pa_s2_m: dp_m,
         quasi_steady_c_eq_n_s_m: quasi,
@@ -425,9 +418,9 @@ fn oscillation_mesh(case: &Case, u_amp: f64, w: f64) -> anyhow::Result<Mesh> {
 /// equivalent length by 1e-4 and 1e-5 (`examples/potential_inertance.rs`).
 pub const NON_ORTHOGONAL_CORRECTORS: usize = 32;
 
-/// The port fluid's equivalent length in inviscid, irrotational flow on `mesh` at
-/// velocity scale `u_ref` (m/s): the limit of `L_eq` at high frequency and small stroke, end
-/// effects (the flow converging into and spreading out of the bore) included.
+/// The port fluid's equivalent length in inviscid, irrotational flow on `solver`'s mesh with its
+/// patches at the velocity `u_ref` (m/s): the limit of `L_eq` at high frequency and small stroke,
+/// end effects (the flow converging into and spreading out of the bore) included.
 ///
 /// With the plugs at `U`, the fluid's kinetic energy is `T = M_tot U^2 / 2` and its axial
 /// momentum `P = rho A_D z_max U` (every section carries the same flux). The plugs do work
@@ -436,16 +429,13 @@ pub const NON_ORTHOGONAL_CORRECTORS: usize = 32;
 /// port walls that carry the inertia; its limit is its own length, returned as such.
 pub fn potential_flow_equivalent_length(
     case: &Case,
-    mesh: &Mesh,
+    solver: &mut SimpleSolver,
     u_ref: f64,
     correctors: usize,
 ) -> anyhow::Result<f64> {
     if case.kind == GeometryKind::Pipe {
         return Ok(case.outline.z_max());
     }
-    let mesh = mesh.clone();
-    let patches = pipeline::patch_conditions(case, &mesh, u_ref);
-    let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
     let mut flow = solver.initial_flow(u_ref);
     solver.potential_flow_corrected(&mut flow, correctors)?;
     let rho = case.fluid.density_kg_m3;
@@ -485,12 +475,13 @@ pub fn quasi_steady_c_eq(table: &DampingTable, u_amp: f64) -> anyhow::Result<f64
 /// The steady damping table of `case` at `speeds` (m/s) in both directions, solved in parallel;
 /// an unconverged point is an error.
 pub fn steady_table(case: &Case, speeds: &[f64]) -> anyhow::Result<(DampingTable, Vec<Summary>)> {
-    use rayon::prelude::*;
-    let velocities: Vec<f64> = speeds.iter().flat_map(|&s| [-s, s]).collect();
-    let summaries: Vec<Summary> = velocities
-        .par_iter()
-        .map(|&v| pipeline::solve(case, v, |_| {}).map(|s| s.summary))
-        .collect::<anyhow::Result<_>>()?;
+    let mut table_case = case.clone();
+    table_case.flow.velocities = speeds.iter().flat_map(|&s| [-s, s]).collect();
+    let result = crate::commands::sweep::sweep(&table_case, true)?;
+    if !result.failed.is_empty() {
+        return Err(result.into_error().expect("failures present"));
+    }
+    let summaries: Vec<Summary> = result.points.into_iter().map(|p| p.summary).collect();
     if let Some(s) = summaries.iter().find(|s| !s.converged) {
         anyhow::bail!(
             "the steady solve of {:?} at {} m/s for the quasi-steady table did not converge",

@@ -176,12 +176,18 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
     };
     let mesh = Mesh::build(&outline, &case.mesh_controls(v))?;
     quality::check(&mesh, &outline).map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
-    let patches = patch_conditions(case, &mesh, v.abs());
+    Ok((solver_on_mesh(case, mesh, v.abs())?, mirrored))
+}
+
+/// The solver of `case` on a checked `mesh` with its patches at the positive bulk velocity `u`
+/// (m/s) and, in turbulent flow, the model switched on with the inlet values of `u`.
+pub fn solver_on_mesh(case: &Case, mesh: Mesh, u: f64) -> anyhow::Result<SimpleSolver> {
+    let patches = patch_conditions(case, &mesh, u);
     let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
     if let Some(model) = case.flow.model.turbulence() {
-        solver.enable_turbulence(model, inlet_turbulence_of(case, v.abs()));
+        solver.enable_turbulence(model, inlet_turbulence_of(case, u));
     }
-    Ok((solver, mirrored))
+    Ok(solver)
 }
 
 /// Length scale of the starting epsilon per narrowest-bore diameter: a quarter of the mixing length

@@ -112,8 +112,6 @@ pub struct PeriodicSolution {
     pub repeating: bool,
     /// The last cycle's flow at its phases: (phase in degrees of the drive, flow).
     pub phase_flows: Vec<(f64, Flow)>,
-    /// Residuals of every outer iteration.
-    pub history: Vec<Residuals>,
 }
 
 impl PeriodicSolution {
@@ -160,7 +158,6 @@ impl SimpleSolver {
         self.grad_u = None;
         let mut levels = self.levels_of(&flow, None);
         let mut records = Vec::new();
-        let mut history = Vec::new();
         let mut energies = Vec::new();
         let mut change = None;
         let mut repeating = false;
@@ -194,7 +191,6 @@ impl SimpleSolver {
                 Some(pa - pb)
             });
             records.push(record);
-            history.extend(rs);
             levels = self.levels_of(&flow, Some(levels));
             let in_cycle = step % n;
             if phase_steps.contains(&in_cycle) {
@@ -226,7 +222,6 @@ impl SimpleSolver {
             cycle_energy_change: change,
             repeating,
             phase_flows: last_phase_flows,
-            history,
         })
     }
 

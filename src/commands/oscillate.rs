@@ -58,11 +58,7 @@ pub fn read_case(path: &Path, model: Option<&str>) -> anyhow::Result<Case> {
     let Some(model) = model else {
         return crate::commands::solve::read_case(path);
     };
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
-        key: "CASE".to_string(),
-        value: path.display().to_string(),
-        allowed: format!("must be a readable TOML case file ({e})"),
-    })?;
+    let text = crate::commands::solve::read_case_text(path)?;
     let mut value: toml::Table = text
         .parse()
         .with_context(|| format!("in {}", path.display()))
@@ -423,6 +419,8 @@ fn map(case: &Case, o: &Options) -> anyhow::Result<()> {
         .map(|g| g.amplitude_m * 2.0 * std::f64::consts::PI * g.frequency_hz)
         .collect();
     let table = quasi_steady_table(case, o, &speeds)?;
+    // Points run in parallel; each linear solve stays on its own thread (as in a sweep).
+    solver::linear::use_single_thread();
     let results: Vec<Oscillated> = grid
         .par_iter()
         .map(|g| {

@@ -10,12 +10,16 @@ use std::path::Path;
 
 /// Reads a case file; a missing or unreadable file is bad input (exit code 2).
 pub fn read_case(path: &Path) -> anyhow::Result<Case> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+    Case::from_toml(&read_case_text(path)?).with_context(|| format!("in {}", path.display()))
+}
+
+/// The text of a case file; a missing or unreadable file is bad input naming `CASE`.
+pub fn read_case_text(path: &Path) -> Result<String, CaseError> {
+    std::fs::read_to_string(path).map_err(|e| CaseError {
         key: "CASE".to_string(),
         value: path.display().to_string(),
         allowed: format!("must be a readable TOML case file ({e})"),
-    })?;
-    Case::from_toml(&text).with_context(|| format!("in {}", path.display()))
+    })
 }
 
 /// The velocity a single solve runs at: `--velocity` if given, else `flow.velocity`, checked.
