@@ -12,7 +12,7 @@ use thiserror::Error;
 
 /// A case-file value that cannot be used. Exit code 2.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{key} = {value}: {allowed}")]
+#[error("{key} = {}: {allowed}", shortened(value))]
 pub struct CaseError {
     /// Dotted key, e.g. `flow.velocity`.
     pub key: String,
@@ -20,6 +20,23 @@ pub struct CaseError {
     pub value: String,
     /// What is allowed.
     pub allowed: String,
+}
+
+/// Longest case name, characters: it titles every plot.
+const MAX_NAME_CHARS: usize = 100;
+
+/// Longest value an error message quotes in full, characters: a line of a terminal.
+const MAX_QUOTED_CHARS: usize = 80;
+
+/// `value` as a message quotes it: whole when short, else its start and its length, so a
+/// 10 MB value does not flood the terminal.
+fn shortened(value: &str) -> String {
+    let n = value.chars().count();
+    if n <= MAX_QUOTED_CHARS {
+        return value.to_string();
+    }
+    let head: String = value.chars().take(MAX_QUOTED_CHARS / 2).collect();
+    format!("{head}... ({n} characters)")
 }
 
 pub(crate) fn bad(key: &str, value: impl std::fmt::Display, allowed: &str) -> CaseError {
@@ -58,6 +75,19 @@ fn without_comment(value: &str) -> &str {
 /// and what the parser wanted, with its line and column (toml's own message is a multi-line
 /// caret drawing). `file_key` names the file when the error is not at a `key = value` line.
 pub(crate) fn toml_error(file_key: &str, text: &str, e: &toml::de::Error) -> CaseError {
+    // A syntax error belongs to no key: the line after an unclosed array is not the culprit.
+    if let Err(syntax) = text.parse::<toml::Table>() {
+        let message = syntax.message().trim().replace('\n', " ");
+        let at = syntax.span().map_or(0, |s| s.start.min(text.len()));
+        let line_no = text[..at].matches('\n').count() + 1;
+        let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+        let column = text[line_start..at].chars().count() + 1;
+        return bad(
+            file_key,
+            "(not valid TOML)",
+            &format!("{message} (line {line_no}, column {column})"),
+        );
+    }
     let message = e.message().trim().replace('\n', " ");
     let Some(at) = e.span().map(|s| s.start.min(text.len())) else {
         return bad(file_key, "(not valid TOML)", &message);
@@ -115,6 +145,23 @@ pub const FIRST_CELL_YPLUS_RANGE: std::ops::RangeInclusive<f64> = 0.1..=300.0;
 struct RawFluid {
     density: Option<f64>,
     viscosity: Option<f64>,
+    mean_pressure: Option<f64>,
+    vapour_pressure: Option<f64>,
+}
+
+/// Mean absolute pressure of an unpressurised absorber: one standard atmosphere, Pa.
+pub const DEFAULT_MEAN_PRESSURE_PA: f64 = 101_325.0;
+/// Vapour pressure of water at 20 C, Pa (IAPWS-95 saturation pressure, 2.3393 kPa).
+pub const DEFAULT_VAPOUR_PRESSURE_PA: f64 = 2_339.3;
+
+/// What a single-phase solve assumes of the pressure level: the liquid stays above its vapour
+/// pressure everywhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureLevel {
+    /// Mean absolute pressure of the fluid in the absorber (its charge pressure), Pa.
+    pub mean_pressure_pa: f64,
+    /// Vapour pressure of the liquid, Pa.
+    pub vapour_pressure_pa: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -293,6 +340,8 @@ pub struct Case {
     pub flow: FlowSpec,
     /// SIMPLE controls.
     pub solver: SolverSettings,
+    /// `fluid.mean_pressure` and `fluid.vapour_pressure`, for the cavitation check.
+    pub pressure_level: PressureLevel,
 }
 
 /// `geometry.wall` as `[z, r]` pairs: each point must hold exactly two numbers.
@@ -364,11 +413,19 @@ impl Case {
         let name = raw
             .name
             .ok_or_else(|| missing("name", "a case name (string)"))?;
-        if name.trim().is_empty() || name.contains(['/', '\\']) {
+        // The name titles plots (SVG, which no control character may enter) and names folders.
+        if name.trim().is_empty()
+            || name.contains(['/', '\\'])
+            || name.chars().any(char::is_control)
+            || name.chars().count() > MAX_NAME_CHARS
+        {
             return Err(bad(
                 "name",
                 format!("{name:?}"),
-                "a non-empty name without path separators",
+                &format!(
+                    "a non-empty name of at most {MAX_NAME_CHARS} characters, without path separators \
+                     or control characters"
+                ),
             )
             .into());
         }
@@ -386,6 +443,29 @@ impl Case {
         }
         if !(viscosity.is_finite() && viscosity > 0.0) {
             return Err(bad("fluid.viscosity", viscosity, "must be > 0 Pa s").into());
+        }
+        let pressure_level = PressureLevel {
+            mean_pressure_pa: rf.mean_pressure.unwrap_or(DEFAULT_MEAN_PRESSURE_PA),
+            vapour_pressure_pa: rf.vapour_pressure.unwrap_or(DEFAULT_VAPOUR_PRESSURE_PA),
+        };
+        if !(pressure_level.mean_pressure_pa.is_finite() && pressure_level.mean_pressure_pa > 0.0) {
+            return Err(bad(
+                "fluid.mean_pressure",
+                pressure_level.mean_pressure_pa,
+                "must be an absolute pressure > 0 Pa",
+            )
+            .into());
+        }
+        if !(pressure_level.vapour_pressure_pa.is_finite()
+            && pressure_level.vapour_pressure_pa >= 0.0
+            && pressure_level.vapour_pressure_pa < pressure_level.mean_pressure_pa)
+        {
+            return Err(bad(
+                "fluid.vapour_pressure",
+                pressure_level.vapour_pressure_pa,
+                "must be >= 0 Pa and below fluid.mean_pressure (else the liquid boils at rest)",
+            )
+            .into());
         }
         let g = raw
             .geometry
@@ -531,6 +611,20 @@ impl Case {
             }),
             flow,
             solver: raw.solver,
+            pressure_level,
+        })
+    }
+
+    /// The port as the absorber dynamics sees it: reservoir and narrowest-bore diameters, the
+    /// fluid, and the bore-equivalent length `L_eq = int A_d / A(z) dz` (a cone holds more fluid
+    /// but moves it slower), so the port fluid's mass is `rho A_d L_eq` and the lever `(D/d)^2`.
+    /// `None` for an outline without a port body (a plain pipe).
+    pub fn hydraulic_port(&self) -> Option<dynamics::HydraulicPort> {
+        Some(dynamics::HydraulicPort {
+            reservoir_diameter_m: self.inlet_diameter_m,
+            port_diameter_m: self.port_diameter_m,
+            port_length_m: self.outline.bore_equivalent_length()?,
+            density_kg_m3: self.fluid.density_kg_m3,
         })
     }
 

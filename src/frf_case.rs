@@ -53,6 +53,9 @@ pub struct FrfCase {
     pub method: DampingMethod,
     /// Absorber dampers to overlay in the plots, N s/m.
     pub overlay_damping_n_s_m: Vec<f64>,
+    /// True when the model file had neither `[hydraulic]` nor `[model.absorber]` and the port
+    /// recorded with the CFD input was used as `[hydraulic]`.
+    pub port_from_inputs: bool,
 }
 
 /// A part of the model file that does not match its schema. The TOML itself parsed, but toml
@@ -64,22 +67,53 @@ fn invalid_section(key: &str, e: impl std::fmt::Display) -> CaseError {
 impl FrfCase {
     /// Reads a model file; relative spring paths resolve against its directory.
     pub fn read(path: &Path) -> anyhow::Result<FrfCase> {
+        Self::read_with_port(path, None)
+    }
+
+    /// Reads a model file, taking `port` as its `[hydraulic]` when it has neither that nor
+    /// `[model.absorber]` (the port a sweep recorded in `damping.json`).
+    pub fn read_with_port(path: &Path, port: Option<HydraulicPort>) -> anyhow::Result<FrfCase> {
         let text = std::fs::read_to_string(path).map_err(|e| CaseError {
             key: "MODEL".to_string(),
             value: path.display().to_string(),
             allowed: format!("must be a readable TOML model file ({e})"),
         })?;
-        Self::from_toml(&text, path.parent().unwrap_or(Path::new(".")))
+        Self::from_toml_with_port(&text, path.parent().unwrap_or(Path::new(".")), port)
     }
 
     /// Parses a model file from text; `dir` resolves relative spring table paths.
     pub fn from_toml(text: &str, dir: &Path) -> anyhow::Result<FrfCase> {
+        Self::from_toml_with_port(text, dir, None)
+    }
+
+    /// [`FrfCase::from_toml`] with the fallback `port` of [`FrfCase::read_with_port`].
+    pub fn from_toml_with_port(
+        text: &str,
+        dir: &Path,
+        port: Option<HydraulicPort>,
+    ) -> anyhow::Result<FrfCase> {
         let mut value: toml::Table =
             toml::from_str(text).map_err(|e| crate::case::toml_error("model file", text, &e))?;
         let take = |v: &mut toml::Table, k: &str| v.remove(k);
         let hydraulic: Option<HydraulicPort> = take(&mut value, "hydraulic")
             .map(|v| v.try_into().map_err(|e| invalid_section("[hydraulic]", e)))
             .transpose()?;
+        let has_absorber = matches!(
+            value.get("model"),
+            Some(toml::Value::Table(m)) if m.contains_key("absorber")
+        );
+        let port_from_inputs = hydraulic.is_none() && !has_absorber && port.is_some();
+        let hydraulic = if port_from_inputs { port } else { hydraulic };
+        if hydraulic.is_none() && !has_absorber && value.contains_key("model") {
+            return Err(CaseError {
+                key: "model.absorber".to_string(),
+                value: "(missing)".to_string(),
+                allowed: "give [hydraulic] (the port: D, d, L, rho) or [model.absorber] (m_B, I_G, R/r, r), \
+                          or --damping DIR/damping.csv of a sweep, whose damping.json records the port"
+                    .to_string(),
+            }
+            .into());
+        }
         let spring: Option<SpringSection> = take(&mut value, "spring")
             .map(|v| v.try_into().map_err(|e| invalid_section("[spring]", e)))
             .transpose()?;
@@ -139,6 +173,7 @@ impl FrfCase {
             spring,
             method: damping.method,
             overlay_damping_n_s_m: plot.damping_values_n_s_m,
+            port_from_inputs,
         })
     }
 

@@ -5,6 +5,7 @@
 pub mod case;
 pub mod cases;
 pub mod commands;
+pub mod estimate;
 pub mod frf_case;
 pub mod oscillation;
 pub mod output;

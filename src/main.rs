@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use portdamp::commands;
+use portdamp::output::run_set::Existing;
 
 /// Axisymmetric (r-z) finite-volume CFD of absorber tuning ports: pressure drop, port force and
 /// damping coefficient versus port velocity.
@@ -28,6 +29,10 @@ enum Command {
         /// Output directory (created if needed).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
         /// Print no residuals.
         #[arg(long)]
         quiet: bool,
@@ -40,6 +45,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -47,6 +56,11 @@ enum Command {
         /// write its grid-convergence index into damping.json.
         #[arg(long, num_args = 0..=1, default_missing_value = "1.4142135623730951")]
         verify: Option<f64>,
+        /// Keep the points an earlier, unfinished or shorter sweep of the same case and
+        /// settings left in the output directory (checked by hash, files untouched) and solve
+        /// only the rest.
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
     },
     /// Overlay the damping tables of several sweep directories (figure E.24) and print their
     /// dp_total and c ratios to the first; writes compare-*.svg.
@@ -57,6 +71,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
     },
     /// Absorber FRFs (seed appendices A-C): receptances, force transmissibility, modes and the
     /// isolation notch; with --damping the absorber damper comes from a CFD damping table.
@@ -70,9 +88,17 @@ enum Command {
         /// the port fluid's mass by c_eq and rho A_d L_eq, interpolated in amplitude and frequency).
         #[arg(long)]
         oscillation: Option<PathBuf>,
+        /// Leave out the rows of --damping that did not converge (without it such a table is
+        /// refused), with a warning per row.
+        #[arg(long)]
+        skip_unconverged: bool,
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
     },
     /// Write the same case for OpenFOAM v1912 simpleFoam (wedge polyMesh, 0/, constant/, system/).
     ExportOpenfoam {
@@ -104,6 +130,10 @@ enum Command {
         /// Output directory (created if needed).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
     },
     /// Run the validation cases (analytic and published references); print the table and write
     /// validation.json. Exit code 4 when a check fails.
@@ -131,6 +161,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
     },
     /// Oscillating flow: the port driven by the relative motion x = X sin(2 pi F t) until the
     /// cycles repeat; writes oscillate.json (c_eq, L_eq, quasi-steady ratio, Womersley and
@@ -173,6 +207,10 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
         /// Print no residuals.
         #[arg(long)]
         quiet: bool,
@@ -184,19 +222,43 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
     },
     /// Run the embedded default job (the seed sudden and conical ports) without any case file.
     Run {
         /// Output directory (one sub-directory per case).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace the files of an earlier run in the output directory (without it such a
+        /// directory is refused).
+        #[arg(long)]
+        force: bool,
         /// Print no residuals.
         #[arg(long)]
         quiet: bool,
     },
 }
 
+/// `--force`: replace an earlier run's files; else refuse a folder that holds them.
+fn existing(force: bool) -> Existing {
+    if force {
+        Existing::Replace
+    } else {
+        Existing::Refuse
+    }
+}
+
 fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`portdamp mesh case.toml | head -1`) as Unix tools do,
+    // instead of panicking in println!; std has no stable switch for it, hence libc.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve {
@@ -204,19 +266,35 @@ fn main() -> ExitCode {
             velocity,
             out,
             quiet,
-        } => commands::solve::run(&case, velocity, &out, quiet),
+            force,
+        } => commands::solve::run(&case, velocity, &out, quiet, existing(force)),
         Command::Sweep {
             case,
             out,
             quiet,
             verify,
-        } => commands::sweep::run(&case, &out, quiet, verify),
+            force,
+            resume,
+        } => commands::sweep::run(
+            &case,
+            &out,
+            commands::sweep::SweepOptions {
+                verify,
+                quiet,
+                existing: if resume {
+                    Existing::Resume
+                } else {
+                    existing(force)
+                },
+            },
+        ),
         Command::Verify {
             case,
             velocity,
             ratio,
             out,
-        } => commands::verify::run(&case, velocity, ratio, &out),
+            force,
+        } => commands::verify::run(&case, velocity, ratio, &out, existing(force)),
         Command::Validate {
             quick,
             battery,
@@ -225,11 +303,13 @@ fn main() -> ExitCode {
             model,
             first_cell_yplus,
             out,
+            force,
         } => match if battery {
-            commands::validate::rans(&model, first_cell_yplus)
-                .and_then(|rans| commands::validate::battery(seed, ports, &rans, &out))
+            commands::validate::rans(&model, first_cell_yplus).and_then(|rans| {
+                commands::validate::battery(seed, ports, &rans, &out, existing(force))
+            })
         } else {
-            commands::validate::run(quick, &out)
+            commands::validate::run(quick, &out, existing(force))
         } {
             Ok(true) => Ok(()),
             Ok(false) => {
@@ -242,16 +322,29 @@ fn main() -> ExitCode {
             model,
             damping,
             oscillation,
+            skip_unconverged,
             out,
-        } => commands::frf::run(&model, damping.as_deref(), oscillation.as_deref(), &out),
+            force,
+        } => commands::frf::run(
+            &model,
+            &commands::frf::Inputs {
+                damping: damping.as_deref(),
+                oscillation: oscillation.as_deref(),
+                skip_unconverged,
+            },
+            &out,
+            existing(force),
+        ),
         Command::ExportOpenfoam {
             case,
             velocity,
             out,
             iterations,
         } => commands::export_openfoam::run(&case, velocity, &out, iterations),
-        Command::Compare { dirs, out } => commands::compare::run(&dirs, &out),
-        Command::Mesh { case, out } => commands::mesh::run(&case, &out),
+        Command::Compare { dirs, out, force } => {
+            commands::compare::run(&dirs, &out, existing(force))
+        }
+        Command::Mesh { case, out, force } => commands::mesh::run(&case, &out, existing(force)),
         Command::Oscillate {
             case,
             frequency,
@@ -266,6 +359,7 @@ fn main() -> ExitCode {
             amplitudes,
             out,
             quiet,
+            force,
         } => commands::oscillate::run(
             &case,
             &commands::oscillate::Options {
@@ -281,9 +375,10 @@ fn main() -> ExitCode {
                 amplitudes_m: amplitudes,
                 out,
                 quiet,
+                existing: existing(force),
             },
         ),
-        Command::Run { out, quiet } => commands::run::run(&out, quiet),
+        Command::Run { out, quiet, force } => commands::run::run(&out, quiet, existing(force)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -481,7 +481,7 @@ pub fn steady_table(case: &Case, speeds: &[f64]) -> anyhow::Result<(DampingTable
     if !result.failed.is_empty() {
         return Err(result.into_error().expect("failures present"));
     }
-    let summaries: Vec<Summary> = result.points.into_iter().map(|p| p.summary).collect();
+    let summaries: Vec<Summary> = result.points;
     if let Some(s) = summaries.iter().find(|s| !s.converged) {
         anyhow::bail!(
             "the steady solve of {:?} at {} m/s for the quasi-steady table did not converge",

@@ -16,7 +16,7 @@ use solver::{Flow, SimpleSolver, Solution};
 use std::time::Instant;
 
 /// The figures of one solve, as written to `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct Summary {
     /// Case name.
     pub name: String,
@@ -24,7 +24,7 @@ pub struct Summary {
     pub model: String,
     /// The turbulence model's transported fields, the order of `final_residuals.turbulence`
     /// (empty in laminar flow).
-    pub turbulence_equations: Vec<&'static str>,
+    pub turbulence_equations: Vec<String>,
     /// What closes the end planes: "closed" (the reservoirs' end plugs) or "open" (velocity
     /// inlet, pressure outlet).
     pub ends: String,
@@ -99,6 +99,14 @@ pub struct Summary {
     /// radially, |n_r| > |n_z|): where the wall shear that damps the port acts; the flat port
     /// faces hold stagnation regions of low y+ by nature.
     pub yplus_bore_mean: f64,
+    /// Lowest absolute static pressure of the mean flow, Pa: `fluid.mean_pressure` plus the
+    /// lowest cell pressure relative to the domain's volume mean.
+    pub min_absolute_pressure_pa: f64,
+    /// Where it is, `[z, r]` in the case's coordinates, m.
+    pub min_pressure_at_m: [f64; 2],
+    /// True when it lies below `fluid.vapour_pressure`: the liquid would cavitate there and the
+    /// single-phase answer does not hold.
+    pub cavitates: bool,
     /// Residuals of the last iteration.
     pub final_residuals: Residuals,
     /// Wall-clock time of mesh, set-up and solve, s.
@@ -318,6 +326,8 @@ fn summarise(
         report::wall_statistics(mesh, &bore_faces, &bore_yplus, PatchKind::PortWall)
             .map_or(yplus_mean, |s| s[2]);
     let z_max = case.outline.z_max();
+    let (below_mean, [z_low, r_low]) = report::lowest_pressure_below_mean(mesh, flow, rho);
+    let min_absolute_pressure_pa = case.pressure_level.mean_pressure_pa + below_mean;
     // A time-averaged answer reports the time means of what a user reads (dp_total is not linear
     // in the flow, so that of the mean flow differs); the other figures are of the mean flow.
     let (dp_total, force_z) = match &sol.time_average {
@@ -329,7 +339,13 @@ fn summarise(
     let summary = Summary {
         name: case.name.clone(),
         model: case.flow.model.name().to_string(),
-        turbulence_equations: case.flow.model.equations(),
+        turbulence_equations: case
+            .flow
+            .model
+            .equations()
+            .iter()
+            .map(|e| e.to_string())
+            .collect(),
         ends: case.flow.ends.name().to_string(),
         cells: mesh.n_cells(),
         blocks: mesh.mesh.blocks,
@@ -372,6 +388,9 @@ fn summarise(
         yplus_max,
         yplus_mean,
         yplus_bore_mean,
+        min_absolute_pressure_pa,
+        min_pressure_at_m: [if v < 0.0 { z_max - z_low } else { z_low }, r_low],
+        cavitates: min_absolute_pressure_pa < case.pressure_level.vapour_pressure_pa,
         final_residuals: last,
         wall_seconds: seconds,
     };

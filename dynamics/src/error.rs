@@ -285,4 +285,45 @@ pub enum DampingTableError {
         /// Usable rows found.
         rows: usize,
     },
+    /// Every row of the table comes from a CFD run that did not converge.
+    #[error(
+        "damping table: all {rows} rows have converged = false (their CFD runs did not converge); \
+         nothing to build a damper from: refine or re-run the sweep"
+    )]
+    AllUnconverged {
+        /// Rows in the table.
+        rows: usize,
+    },
+    /// A non-zero velocity outside the physical range.
+    #[error(
+        "damping table row {row}: velocity_m_s = {velocity_m_s:e} must be 0 or of magnitude in \
+         [{min:e}, {max:e}] m/s"
+    )]
+    Speed {
+        /// 1-based data row.
+        row: usize,
+        /// The velocity.
+        velocity_m_s: f64,
+        /// Smallest non-zero magnitude allowed.
+        min: f64,
+        /// Largest magnitude allowed.
+        max: f64,
+    },
+    /// A row whose force opposes the flow: a port only dissipates, so this is a sign error.
+    #[error(
+        "damping table row {row}: force_z_n = {force_z_n:e} N at velocity_m_s = {velocity_m_s:e} \
+         gives negative damping (c = {damping_n_s_m:e} N s/m): a port only dissipates, so the \
+         table's signs are flipped; force_z_n and damping_n_s_m must have the sign of the \
+         velocity and of +1"
+    )]
+    NegativeDamping {
+        /// 1-based data row.
+        row: usize,
+        /// The velocity.
+        velocity_m_s: f64,
+        /// The force.
+        force_z_n: f64,
+        /// The damping.
+        damping_n_s_m: f64,
+    },
 }

@@ -28,6 +28,7 @@ use crate::lever::Lever;
 
 /// Geometry and fluid of a hydraulic tuning port.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HydraulicPort {
     /// Reservoir (sleeve bore) diameter `D`.
     pub reservoir_diameter_m: f64,

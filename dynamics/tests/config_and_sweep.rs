@@ -78,7 +78,12 @@ fn validation_names_key_value_and_range() {
     );
     assert_eq!(
         error_of(|f| f.frequency.points = 1),
-        "frequency.points = 1: must be >= 2"
+        "frequency.points = 1: must be in [2, 100000]"
+    );
+    // The bound is what keeps a huge count from an allocation abort (capacity overflow).
+    assert_eq!(
+        error_of(|f| f.frequency.points = usize::MAX),
+        format!("frequency.points = {}: must be in [2, 100000]", usize::MAX)
     );
     assert_eq!(
         error_of(|f| f.frequency.force_amplitude_n = 0.0),

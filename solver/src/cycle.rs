@@ -7,7 +7,7 @@
 //! period at either end.
 
 /// Statistics of one quantity over whole periods.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CycleStats {
     /// Time mean over whole periods.
     pub mean: f64,

@@ -46,7 +46,7 @@ impl Flow {
 }
 
 /// Normalised residuals of one outer iteration.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Residuals {
     /// Outer iteration, from 1.
     pub iteration: usize,
@@ -59,6 +59,16 @@ pub struct Residuals {
     /// The turbulence model's two equations, in its order (k-epsilon: k, epsilon; 0 for laminar
     /// flow).
     pub turbulence: [f64; 2],
+}
+
+impl std::fmt::Display for Residuals {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "u_z {:.2e}, u_r {:.2e}, continuity {:.2e}, turbulence {:.2e} / {:.2e}",
+            self.u_z, self.u_r, self.continuity, self.turbulence[0], self.turbulence[1]
+        )
+    }
 }
 
 impl Residuals {

@@ -14,7 +14,7 @@ use geometry::PatchKind;
 use serde::Serialize;
 
 /// How a solve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Convergence {
     /// Every normalised residual fell below the tolerance.

@@ -267,3 +267,85 @@ mod tests {
         );
     }
 }
+
+/// The lowest mean static pressure of any cell relative to the volume mean of the domain, Pa,
+/// and the cell's centre `[z, r]`: with the fluid's mean (charge) pressure it is the lowest
+/// absolute pressure of the mean flow. In turbulent flow the static pressure is `p - 2/3 rho k`.
+pub fn lowest_pressure_below_mean(mesh: &FvMesh, flow: &Flow, rho: f64) -> (f64, [f64; 2]) {
+    let g = &mesh.mesh;
+    let p_static = |c: usize| {
+        flow.p.internal[c]
+            - flow
+                .k
+                .as_ref()
+                .map_or(0.0, |k| 2.0 / 3.0 * rho * k.internal[c])
+    };
+    let (mut pv, mut v) = (0.0, 0.0);
+    let mut lowest = (f64::INFINITY, 0);
+    for c in 0..g.n_cells() {
+        let p = p_static(c);
+        pv += p * g.cell_volume[c];
+        v += g.cell_volume[c];
+        if p < lowest.0 {
+            lowest = (p, c);
+        }
+    }
+    (lowest.0 - pv / v, g.cell_centre[lowest.1])
+}
+
+/// One axial face plane of [`axial_profile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePlane {
+    /// Axial position, m.
+    pub z_m: f64,
+    /// Flow area of the plane (full circle), m^2.
+    pub area_m2: f64,
+    /// Area-averaged mean static pressure, Pa.
+    pub p_static_pa: f64,
+    /// Total pressure weighted by the signed axial mass flux, Pa.
+    pub p_total_pa: f64,
+    /// Bulk axial velocity `m_dot / (rho A)`, m/s.
+    pub u_bulk_m_s: f64,
+}
+
+/// The cross-section averages on every internal face plane `z = const` that carries the whole
+/// mass flow (planes that cross the flow only in part are left out), in ascending z.
+pub fn axial_profile(mesh: &FvMesh, flow: &Flow, rho: f64) -> Vec<ProfilePlane> {
+    let g = &mesh.mesh;
+    let ni = mesh.n_internal();
+    let mut planes: std::collections::BTreeMap<i64, Vec<usize>> = Default::default();
+    for f in (0..ni).filter(|&f| (g.face_normal[f][Z].abs() - 1.0).abs() < 1e-12) {
+        // Faces of one plane share their z to rounding; 1 nm bins keep planes apart.
+        planes
+            .entry((g.face_centre[f][Z] * 1e9).round() as i64)
+            .or_default()
+            .push(f);
+    }
+    let total = mass_flow(mesh, flow, PatchKind::Inlet).abs() / (2.0 * PI);
+    planes
+        .values()
+        .filter_map(|faces| {
+            let (mut a, mut pa, mut m, mut pm) = (0.0, 0.0, 0.0, 0.0);
+            for &f in faces {
+                let (o, n) = (g.owner[f], g.neighbour[f]);
+                let uz = mesh.interpolate(f, flow.u[Z].internal[o], flow.u[Z].internal[n]);
+                let ur = mesh.interpolate(f, flow.u[R].internal[o], flow.u[R].internal[n]);
+                let p = face_static_pressure(mesh, flow, rho, f);
+                let w = flow.phi[f] * g.face_normal[f][Z].signum();
+                a += g.face_area[f];
+                pa += p * g.face_area[f];
+                m += w;
+                pm += (p + 0.5 * rho * (uz * uz + ur * ur)) * w;
+            }
+            // A plane that misses part of the cross-section carries less than the whole flow.
+            let whole = total == 0.0 || (m.abs() / total - 1.0).abs() < 1e-6;
+            (whole && a > 0.0 && m != 0.0).then(|| ProfilePlane {
+                z_m: g.face_centre[faces[0]][Z],
+                area_m2: 2.0 * PI * a,
+                p_static_pa: pa / a,
+                p_total_pa: pm / m,
+                u_bulk_m_s: m / (rho * a),
+            })
+        })
+        .collect()
+}

@@ -45,7 +45,7 @@ pub struct Solution {
 }
 
 /// Why and when the loop changed algorithm.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Fallback {
     /// The iteration at which the switch was made.
     pub iteration: usize,

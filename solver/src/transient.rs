@@ -87,7 +87,7 @@ pub fn courant_step(solver: &SimpleSolver, flow: &Flow, courant: f64) -> f64 {
 }
 
 /// What a time-averaged answer is.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct TimeAverage {
     /// Time steps taken.
     pub time_steps: usize,

@@ -10,7 +10,7 @@ pub const SAFETY_FACTOR: f64 = 1.25;
 
 /// How a quantity behaves from the coarse to the fine mesh, from `R = eps21 / eps32`
 /// (Celik et al. 2008, after eq. 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Convergence {
     /// 0 <= R < 1: the change shrinks and keeps its sign.
@@ -23,7 +23,7 @@ pub enum Convergence {
 }
 
 /// The verification of one quantity on three meshes.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Verification {
     /// The values on the coarse, medium and fine meshes.
     pub values: [f64; 3],

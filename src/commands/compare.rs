@@ -3,12 +3,14 @@
 
 use crate::case::CaseError;
 use crate::output::plots::{line_plot, Series};
+use crate::output::run_set::{self, Existing, RunSet};
 use std::path::{Path, PathBuf};
 
 /// (name, rows of (velocity, dp_total, force, c)) of one sweep directory's `damping.json`.
 /// A sweep's name and rows of (velocity, dp_total, force_z, damping, converged as 1 or 0).
 fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 5]>)> {
     let path = dir.join("damping.json");
+    run_set::check_member("DIR", &path)?;
     let text = std::fs::read_to_string(&path).map_err(|e| CaseError {
         key: "DIR".to_string(),
         value: dir.display().to_string(),
@@ -42,11 +44,19 @@ fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 5]>)> {
 }
 
 /// The `compare` subcommand.
-pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
+pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<()> {
     let sweeps: Vec<(String, Vec<[f64; 5]>)> = dirs
         .iter()
         .map(|d| read_sweep(d))
         .collect::<anyhow::Result<_>>()?;
+    // The set's "case" is the list of tables compared, by their contents.
+    let mut inputs = Vec::new();
+    for d in dirs {
+        inputs.extend(std::fs::read(d.join("damping.json"))?);
+    }
+    let names: Vec<&str> = sweeps.iter().map(|s| s.0.as_str()).collect();
+    let set = RunSet::open(out, "compare", &names.join(" vs "), &inputs, existing)?;
+    let out = set.dir().to_path_buf();
     let series = |i: usize| -> Vec<Series> {
         sweeps
             .iter()
@@ -102,6 +112,7 @@ pub fn run(dirs: &[PathBuf], out: &Path) -> anyhow::Result<()> {
             }
         }
     }
+    set.finish()?;
     println!(
         "wrote {}/compare-damping.svg, compare-pressure-drop.svg, compare-force.svg",
         out.display()

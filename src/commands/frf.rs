@@ -6,6 +6,7 @@ use crate::case::CaseError;
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
 use crate::output::plots::{log_plot, Series};
+use crate::output::run_set::{self, Existing, RunSet};
 use dynamics::{
     frf_sweep, AbsorberSystem, AmplitudeDamper, DampingMethod, DampingTable, FrfSweep,
     HydraulicPort, IterationSettings, OscillationMap, OscillationPoint, PortDamper, SpringTable,
@@ -13,14 +14,50 @@ use dynamics::{
 };
 use std::path::Path;
 
-/// Loads a sweep's `damping.csv` as a port damper; unconverged rows are left out and reported.
-pub fn load_damper(path: &Path, method: DampingMethod) -> anyhow::Result<PortDamper> {
+/// What `frf` reads besides the model file.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Inputs<'a> {
+    /// A sweep's `damping.csv` (`--damping`).
+    pub damping: Option<&'a Path>,
+    /// An oscillating-flow `map.json` (`--oscillation`).
+    pub oscillation: Option<&'a Path>,
+    /// Leave out unconverged rows of the table instead of refusing it.
+    pub skip_unconverged: bool,
+}
+
+/// Loads a sweep's `damping.csv` as a port damper. A table with unconverged rows is refused,
+/// unless `skip_unconverged`, when they are left out with a warning each.
+pub fn load_damper(
+    path: &Path,
+    method: DampingMethod,
+    skip_unconverged: bool,
+) -> anyhow::Result<PortDamper> {
     let text = std::fs::read_to_string(path).map_err(|e| CaseError {
         key: "--damping".to_string(),
         value: path.display().to_string(),
         allowed: format!("must be a readable damping.csv written by `portdamp sweep` ({e})"),
     })?;
-    let (table, skipped) = DampingTable::from_csv_skipping_unconverged(&text)?;
+    let in_file = |e: dynamics::DampingTableError| {
+        anyhow::Error::new(e).context(format!("--damping {}", path.display()))
+    };
+    let (table, skipped) = DampingTable::from_csv_skipping_unconverged(&text).map_err(in_file)?;
+    if !skipped.is_empty() && !skip_unconverged {
+        let v: Vec<String> = skipped
+            .iter()
+            .map(|s| format!("{}", s.velocity_m_s))
+            .collect();
+        return Err(CaseError {
+            key: "--damping".to_string(),
+            value: path.display().to_string(),
+            allowed: format!(
+                "holds {} row(s) whose CFD solve did not converge (at {} m/s); re-run those points, \
+                 or give --skip-unconverged to leave them out",
+                skipped.len(),
+                v.join(", ")
+            ),
+        }
+        .into());
+    }
     for s in &skipped {
         eprintln!(
             "warning: {}: row at {} m/s did not converge in the CFD sweep and is left out",
@@ -29,6 +66,45 @@ pub fn load_damper(path: &Path, method: DampingMethod) -> anyhow::Result<PortDam
         );
     }
     Ok(PortDamper::new(table, method)?)
+}
+
+/// The port recorded beside a sweep's table (`damping.json`) or in a map (`map.json`), for a
+/// model file with neither `[hydraulic]` nor `[model.absorber]`.
+fn recorded_port(inputs: &Inputs) -> anyhow::Result<Option<(dynamics::HydraulicPort, String)>> {
+    #[derive(serde::Deserialize)]
+    struct WithPort {
+        port: Option<serde_json::Value>,
+    }
+    let (key, source) = match (inputs.damping, inputs.oscillation) {
+        (Some(csv), _) => (
+            "--damping",
+            csv.parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."))
+                .join("damping.json"),
+        ),
+        (None, Some(map)) => ("--oscillation", map.to_path_buf()),
+        (None, None) => return Ok(None),
+    };
+    let Ok(text) = std::fs::read_to_string(&source) else {
+        return Ok(None);
+    };
+    let parsed: WithPort = serde_json::from_str(&text).map_err(|e| CaseError {
+        key: key.to_string(),
+        value: source.display().to_string(),
+        allowed: format!("must be a JSON file written by portdamp ({e})"),
+    })?;
+    let Some(port) = parsed.port.filter(|p| !p.is_null()) else {
+        return Ok(None);
+    };
+    // damping.json nests the port under "hydraulic"; map.json holds it bare.
+    let port = port.get("hydraulic").cloned().unwrap_or(port);
+    let port: dynamics::HydraulicPort = serde_json::from_value(port).map_err(|e| CaseError {
+        key: key.to_string(),
+        value: source.display().to_string(),
+        allowed: format!("its port record must be D, d, L_eq and rho ({e})"),
+    })?;
+    Ok(Some((port, source.display().to_string())))
 }
 
 /// The part of `map.json` (written by `portdamp oscillate --map`) the FRF reads.
@@ -248,13 +324,27 @@ pub fn print_summary(label: &str, s: &FrfSummary) {
 
 /// The `frf` subcommand: the port damper from a steady damping table (`damping`) or from an
 /// oscillating-flow map (`oscillation`), or the model's own linear damper.
-pub fn run(
-    model: &Path,
-    damping: Option<&Path>,
-    oscillation: Option<&Path>,
-    out: &Path,
-) -> anyhow::Result<()> {
-    let case = FrfCase::read(model)?;
+pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> anyhow::Result<()> {
+    let (damping, oscillation) = (inputs.damping, inputs.oscillation);
+    for (key, path) in [("--damping", damping), ("--oscillation", oscillation)] {
+        if let Some(p) = path {
+            run_set::check_member(key, p)?;
+        }
+    }
+    let port = recorded_port(inputs)?;
+    let case = FrfCase::read_with_port(model, port.as_ref().map(|p| p.0))?;
+    if let (Some((p, source)), true) = (&port, case.port_from_inputs) {
+        println!(
+            "port from {source}: D = {} m, d = {} m, equivalent length {:.6} m, rho = {} kg/m^3: \
+             m_B = {:.5} kg, R/r = {:.4}",
+            p.reservoir_diameter_m,
+            p.port_diameter_m,
+            p.port_length_m,
+            p.density_kg_m3,
+            p.port_fluid_mass_kg(),
+            p.area_ratio()
+        );
+    }
     let system = case.system()?;
     let damper: Option<Box<dyn AmplitudeDamper>> = match (damping, oscillation) {
         (Some(_), Some(_)) => {
@@ -266,10 +356,21 @@ pub fn run(
             }
             .into())
         }
-        (Some(p), None) => Some(Box::new(load_damper(p, case.method)?)),
+        (Some(p), None) => Some(Box::new(load_damper(
+            p,
+            case.method,
+            inputs.skip_unconverged,
+        )?)),
         (None, Some(p)) => Some(Box::new(load_map(p, &system)?)),
         (None, None) => None,
     };
+    let model_bytes = std::fs::read(model).unwrap_or_default();
+    let name = model
+        .file_stem()
+        .map_or("model".into(), |n| n.to_string_lossy());
+    let set = RunSet::open(out, "frf", &name, &model_bytes, existing)?;
+    let out = set.dir().to_path_buf();
+    let out = out.as_path();
     let main = sweep(&system, &case, case.spring.as_ref(), damper.as_deref())?;
     let summary = frf_out::write(
         out,
@@ -300,6 +401,7 @@ pub fn run(
     }
     runs.extend(overlays.iter().map(|(l, s)| (l.clone(), s)));
     plot(out, &runs)?;
+    set.finish()?;
     print_summary(&label, &summary);
     println!(
         "wrote {}/frf.csv, summary.json, alpha*1.svg, force-transmissibility.svg",

@@ -1,8 +1,11 @@
 //! `portdamp mesh CASE [--out DIR]`: mesh a case, check its invariants, print its quality and
 //! write `mesh.vtu` (cell field: volume per radian) for inspection.
 
-use crate::commands::solve::read_case;
+use crate::case::Case;
+use crate::commands::solve::read_case_text;
+use crate::output::run_set::{Existing, RunSet};
 use crate::output::vtu::{write_vtu, CellField};
+use anyhow::Context;
 use geometry::{quality, Mesh};
 use std::path::Path;
 
@@ -11,8 +14,9 @@ fn velocity_of(case: &crate::case::Case) -> Option<f64> {
 }
 
 /// The `mesh` subcommand.
-pub fn run(case: &Path, out: &Path) -> anyhow::Result<()> {
-    let case = read_case(case)?;
+pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<()> {
+    let text = read_case_text(case_path)?;
+    let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     // A mesh graded by y+ depends on the velocity: the case's own, or its sweep's first.
     let controls = match (case.first_cell_yplus, velocity_of(&case)) {
         (None, _) => case.mesh,
@@ -45,7 +49,8 @@ pub fn run(case: &Path, out: &Path) -> anyhow::Result<()> {
     for p in &mesh.patches {
         println!("  patch {:<10} {:>6} faces", p.kind.name(), p.end - p.start);
     }
-    let path = out.join("mesh.vtu");
+    let set = RunSet::open(out, "mesh", &case.name, text.as_bytes(), existing)?;
+    let path = set.dir().join("mesh.vtu");
     write_vtu(
         &path,
         &mesh.points,
@@ -56,6 +61,7 @@ pub fn run(case: &Path, out: &Path) -> anyhow::Result<()> {
             values: &mesh.cell_volume,
         }],
     )?;
+    set.finish()?;
     println!("wrote {}", path.display());
     Ok(())
 }

@@ -19,6 +19,7 @@ use solver::SolverError;
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     for cause in e.chain() {
         if cause.is::<CaseError>()
+            || cause.is::<crate::output::run_set::OutputError>()
             || cause.is::<GeometryError>()
             || cause.is::<dynamics::DynamicsError>()
             || cause.is::<dynamics::DampingTableError>()

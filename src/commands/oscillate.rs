@@ -5,6 +5,7 @@
 use crate::case::{Case, CaseError};
 use crate::oscillation::{self, Oscillated, Oscillation, OscillationSummary};
 use crate::output::plots::{self, Series};
+use crate::output::run_set::{Existing, RunSet};
 use crate::output::{self, write_atomic};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -40,6 +41,25 @@ pub struct Options {
     pub out: PathBuf,
     /// No residual printing.
     pub quiet: bool,
+    /// An earlier run in `out`: refuse or replace (`--force`).
+    pub existing: Existing,
+}
+
+/// Opens the command's output set once every argument is checked; the options returned write
+/// into the set's folder.
+fn open_set(case_text: &str, case: &Case, o: &Options) -> anyhow::Result<(RunSet, Options)> {
+    let set = RunSet::open(
+        &o.out,
+        "oscillate",
+        &case.name,
+        case_text.as_bytes(),
+        o.existing,
+    )?;
+    let o = Options {
+        out: set.dir().to_path_buf(),
+        ..o.clone()
+    };
+    Ok((set, o))
 }
 
 /// Map frequencies unless given: the device's 5-40 Hz in octaves.
@@ -80,9 +100,13 @@ pub fn read_case(path: &Path, model: Option<&str>) -> anyhow::Result<Case> {
 
 /// The `oscillate` subcommand.
 pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
+    let text = crate::commands::solve::read_case_text(case_path)?;
     let case = read_case(case_path, o.model.as_deref())?;
+    if let Some(table) = &o.table {
+        crate::output::run_set::check_member("--table", table)?;
+    }
     if o.map {
-        return map(&case, o);
+        return map(&case, &text, o);
     }
     let missing = |key: &str| CaseError {
         key: key.to_string(),
@@ -99,6 +123,8 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
         outer_tolerance: oscillation::OUTER_TOLERANCE,
     };
     oscillation::check(&case, &drive)?;
+    let (set, o) = open_set(&text, &case, o)?;
+    let o = &o;
     let u_amp = drive.amplitude_m * 2.0 * std::f64::consts::PI * drive.frequency_hz;
     let table = quasi_steady_table(&case, o, &[u_amp])?;
     let mut progress = Progress::new(&case.name, case.flow.model.equations(), o.quiet);
@@ -106,6 +132,7 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
     let s = &result.summary;
     progress.finish(&describe(s));
     write_point(&o.out, &case, &result, table.as_ref(), true)?;
+    set.finish()?;
     warn(&case, s);
     Ok(())
 }
@@ -362,7 +389,7 @@ pub const MAP_HEADER: &str = "frequency_hz,amplitude_m,womersley_number,keulegan
 velocity_amplitude_m_s,c_eq_n_s_m,quasi_steady_c_eq_n_s_m,c_eq_ratio_to_quasi_steady,equivalent_length_m,\
 bore_equivalent_length_m,force_higher_harmonics_share,cycles,cycles_repeat";
 
-fn map(case: &Case, o: &Options) -> anyhow::Result<()> {
+fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
     use rayon::prelude::*;
     let start = std::time::Instant::now();
     let amplitudes: Vec<f64> = if o.amplitudes_m.is_empty() {
@@ -414,6 +441,8 @@ fn map(case: &Case, o: &Options) -> anyhow::Result<()> {
     for g in &grid {
         oscillation::check(case, g)?;
     }
+    let (set, o) = open_set(case_text, case, o)?;
+    let o = &o;
     let speeds: Vec<f64> = grid
         .iter()
         .map(|g| g.amplitude_m * 2.0 * std::f64::consts::PI * g.frequency_hz)
@@ -538,5 +567,6 @@ fn map(case: &Case, o: &Options) -> anyhow::Result<()> {
             o.out.join("map.csv").display()
         );
     }
+    set.finish()?;
     Ok(())
 }

@@ -11,11 +11,15 @@ use crate::cases::{EMBEDDED, EMBEDDED_MAPS, SCREEN_MODEL};
 use crate::commands::frf::{
     mode_shapes, parse_map, plot, print_summary, sweep as frf_sweep, MapDamper,
 };
-use crate::commands::sweep::{report as sweep_report, sweep, write_sweep};
+use crate::commands::sweep::{
+    point_key, report as sweep_report, sweep_points, write_point, write_sweep,
+};
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
+use crate::output::run_set::{Existing, RunSet};
 use crate::output::table::DampingJson;
 use crate::output::write_atomic;
+use crate::pipeline::Summary;
 use anyhow::Context;
 use dynamics::{DampingTable, FrfSweep, PortDamper};
 use std::path::Path;
@@ -29,6 +33,16 @@ struct PortResult {
     summary: FrfSummary,
     /// From the embedded map: (quasi-steady, oscillating) FRF figures and the map's source.
     oscillating: Option<([WayResult; 2], &'static str)>,
+    /// Sweep points whose bore y+ lies outside the wall treatment's range, and all points.
+    yplus_outside: (usize, usize),
+    /// How the sweep points converged: (kind, count).
+    convergence: Vec<(&'static str, usize)>,
+    /// The notch of the same model with the port's damper left out (the spring's loss alone).
+    notch_without_port_hz: Option<f64>,
+    /// Largest share of the wall shear in the port force over the sweep points.
+    viscous_share: f64,
+    /// Velocities (m/s) whose mean flow falls below the vapour pressure, and the mean pressure, Pa.
+    cavitating: (Vec<f64>, f64),
 }
 
 /// The notch of one FRF of the oscillating-flow comparison.
@@ -70,34 +84,102 @@ fn way(
 }
 
 /// The `run` subcommand.
-pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
+pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
     let model = FrfCase::from_toml(SCREEN_MODEL, Path::new("."))?;
+    let mut inputs: Vec<&str> = EMBEDDED.iter().map(|e| e.1).collect();
+    inputs.push(SCREEN_MODEL);
+    inputs.extend(EMBEDDED_MAPS.iter().map(|m| m.2));
+    let top = RunSet::open(
+        out,
+        "run",
+        "default job",
+        inputs.concat().as_bytes(),
+        existing,
+    )?;
+    let out = top.dir().to_path_buf();
     let mut ports = Vec::new();
     for (file, text) in EMBEDDED {
         let case = Case::from_toml(text).with_context(|| format!("embedded case {file}"))?;
-        let dir = out.join(&case.name);
-        let result = sweep(&case, quiet)?;
+        let set = RunSet::open(
+            &out.join(&case.name),
+            "sweep",
+            &case.name,
+            text.as_bytes(),
+            existing,
+        )?;
+        let dir = set.dir().to_path_buf();
+        let rho = case.fluid.density_kg_m3;
+        let all: Vec<usize> = (0..case.flow.velocities.len()).collect();
+        let result = sweep_points(&case, quiet, &all, &|i, solved| {
+            write_point(
+                &dir,
+                i,
+                solved,
+                &point_key(text, case.flow.velocities[i]),
+                rho,
+            )
+        })?;
         if !result.failed.is_empty() {
             return Err(result.into_error().expect("failures present"));
         }
-        let points = result.points;
-        let table = write_sweep(&case, &points, &[], None, &dir)?;
-        sweep_report(&case, &points, &table, &dir);
-        let rows: Vec<_> = points
+        let points: Vec<(usize, Summary)> = result
+            .indices
             .iter()
-            .filter(|p| p.summary.converged)
-            .map(|p| crate::output::table::damping_row(&p.summary))
+            .copied()
+            .zip(result.points.iter().cloned())
+            .collect();
+        let table = write_sweep(&case, &points, &[], None, &dir)?;
+        set.finish()?;
+        sweep_report(&case, &result.points, &table, &dir);
+        let rows: Vec<_> = result
+            .points
+            .iter()
+            .filter(|p| p.converged)
+            .map(crate::output::table::damping_row)
             .collect();
         let damper = PortDamper::new(DampingTable::new(&rows)?, model.method)?;
         let system = port_system(&model, &case)?;
         let frf = frf_sweep(&system, &model, model.spring.as_ref(), Some(&damper))?;
-        let summary = frf_out::write(
+        let summary = frf_set(
             &out.join(format!("frf-{}", case.name)),
+            existing,
             &frf,
             model.model.frequency.force_amplitude_n,
             mode_shapes(&system)?,
         )?;
         print_summary(&format!("{} port", case.name), &summary);
+        let undamped = frf_sweep(&system, &model, model.spring.as_ref(), None)?;
+        let notch_without_port_hz = undamped.notch.map(|n| n.frequency_hz);
+        let yplus_outside = (
+            result
+                .points
+                .iter()
+                .filter(|p| crate::commands::solve::yplus_advice(&case, p).is_some())
+                .count(),
+            result.points.len(),
+        );
+        let viscous_share = result
+            .points
+            .iter()
+            .map(|p| (p.force_viscous_z_n / p.force_z_n).abs())
+            .fold(0.0, f64::max);
+        let cavitating = (
+            result
+                .points
+                .iter()
+                .filter(|p| p.cavitates)
+                .map(|p| p.velocity_m_s)
+                .collect(),
+            case.pressure_level.mean_pressure_pa,
+        );
+        let mut convergence: Vec<(&'static str, usize)> = Vec::new();
+        for p in &result.points {
+            let name = p.convergence.name();
+            match convergence.iter_mut().find(|c| c.0 == name) {
+                Some(c) => c.1 += 1,
+                None => convergence.push((name, 1)),
+            }
+        }
         let mut oscillating = None;
         if let Some((_, source, text)) = EMBEDDED_MAPS.iter().find(|m| m.0 == file) {
             let mut ways = Vec::new();
@@ -107,8 +189,9 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
             ] {
                 let map = parse_map(text, source, &system, which)?;
                 let f = frf_sweep(&system, &model, model.spring.as_ref(), Some(&map))?;
-                let s = frf_out::write(
+                let s = frf_set(
                     &out.join(format!("frf-{}-{tag}", case.name)),
+                    existing,
                     &f,
                     model.model.frequency.force_amplitude_n,
                     mode_shapes(&system)?,
@@ -126,32 +209,51 @@ pub fn run(out: &Path, quiet: bool) -> anyhow::Result<()> {
             frf,
             summary,
             oscillating,
+            yplus_outside,
+            convergence,
+            notch_without_port_hz,
+            viscous_share,
+            cavitating,
         });
     }
     let runs: Vec<(String, &FrfSweep)> = ports
         .iter()
         .map(|p| (format!("{} port", p.name), &p.frf))
         .collect();
-    plot(out, &runs)?;
+    plot(&out, &runs)?;
     write_atomic(&out.join("report.md"), report(&model, &ports).as_bytes())?;
+    top.finish()?;
     println!("wrote {}/report.md", out.display());
     Ok(())
+}
+
+/// Writes one FRF of the default job as its own set (so `frf-<port>/` reads as `frf` wrote it).
+fn frf_set(
+    dir: &Path,
+    existing: Existing,
+    frf: &FrfSweep,
+    force_amplitude_n: f64,
+    modes: Vec<Vec<f64>>,
+) -> anyhow::Result<FrfSummary> {
+    let set = RunSet::open(
+        dir,
+        "frf",
+        "screen-absorber",
+        SCREEN_MODEL.as_bytes(),
+        existing,
+    )?;
+    let summary = frf_out::write(set.dir(), frf, force_amplitude_n, modes)?;
+    set.finish()?;
+    Ok(summary)
 }
 
 /// The screen model with the lever of this port's geometry: the port fluid's inertia is that of a
 /// bore of the equivalent length `L_eq = int A_d / A(z) dz` (cones hold more fluid but move it
 /// slower), so `m_B = rho A_d L_eq` and `R/r = A_D / A_d`.
 fn port_system(model: &FrfCase, case: &Case) -> anyhow::Result<dynamics::AbsorberSystem> {
-    let length = case
-        .outline
-        .bore_equivalent_length()
+    let port = case
+        .hydraulic_port()
         .ok_or_else(|| anyhow::anyhow!("{} has no port body", case.name))?;
-    let port = dynamics::HydraulicPort {
-        reservoir_diameter_m: case.inlet_diameter_m,
-        port_diameter_m: case.port_diameter_m,
-        port_length_m: length,
-        density_kg_m3: case.fluid.density_kg_m3,
-    };
     let m = &model.model.model;
     let base = model.model.system()?;
     Ok(dynamics::AbsorberSystem::new(
@@ -244,6 +346,65 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
             r.push_str(&format!("- {} port: {w}\n", p.name));
         }
     }
+    r.push_str("\n## What these numbers rest on\n\n");
+    for p in ports {
+        let (out, all) = p.yplus_outside;
+        let kinds: Vec<String> = p
+            .convergence
+            .iter()
+            .map(|(k, n)| format!("{n} by {k}"))
+            .collect();
+        let rows = p.table.rows.len();
+        let (lo, hi) = p
+            .table
+            .rows
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+                let v = r.row.velocity_m_s.abs();
+                (lo.min(v), hi.max(v))
+            });
+        r.push_str(&format!(
+            "- {} port: {all} sweep points ({}), {rows} table rows over |x'| = {lo:.3}-{hi:.3} m/s; \
+             {out} of {all} points have a bore y+ outside the {} wall treatment's range (the sweep's \
+             warnings name `mesh.first_cell_yplus`), so their wall shear, at most {:.2} % of F_z here, \
+             is less certain than their pressure drop.\n",
+            p.name,
+            kinds.join(", "),
+            p.table.model,
+            100.0 * p.viscous_share
+        ));
+        let (v, mean) = &p.cavitating;
+        if !v.is_empty() {
+            let list: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+            r.push_str(&format!(
+                "  - at |x'| = {} m/s the mean flow's lowest absolute pressure falls below the vapour \
+                 pressure with the fluid's mean pressure {mean:.0} Pa (`fluid.mean_pressure`, default: \
+                 an unpressurised absorber): a real absorber there cavitates unless charged higher, and \
+                 these rows are single-phase answers it would not reach.\n",
+                list.join(", ")
+            ));
+        }
+    }
+    r.push_str(
+        "- The notch is not at the isolation frequency, and should not be: the isolation frequency \
+         is where the spring's storage stiffness k(f) balances the port fluid's amplified inertia (no \
+         losses); the losses (the spring's eta k and the port's omega c) fill in the anti-resonance \
+         and move the minimum of abs(F_o/F_0). Measured on this model:\n",
+    );
+    for p in ports {
+        let num = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.2} Hz"));
+        r.push_str(&format!(
+            "  - {}: isolation frequency {}; notch with the spring's loss alone {}; with the port's damping too {}.\n",
+            p.name,
+            num(p.summary.isolation_frequency_hz),
+            num(p.notch_without_port_hz),
+            num(p.summary.notch.as_ref().map(|n| n.frequency_hz)),
+        ));
+    }
+    r.push_str(
+        "- The damper is the quasi-steady table's equivalent unless a row says oscillating; the \
+         oscillating-flow table above shows how far that assumption moves the notch.\n",
+    );
     r
 }
 

@@ -2,6 +2,7 @@
 
 use crate::case::{Case, CaseError};
 use crate::output;
+use crate::output::run_set::{Existing, RunSet};
 use crate::pipeline::{self, Solved, Summary};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -69,14 +70,9 @@ pub fn solve_case(
     output::write_fields(&out.join("fields.vtu"), &solved, case.fluid.density_kg_m3)?;
     output::write_json(&out.join("summary.json"), s)?;
     output::history::write_history(&out.join("history.csv"), &solved)?;
-    let time_history = out.join("time-history.csv");
-    if solved.solution.time_series.is_empty() {
-        // A stale series of an earlier run must not pass as this one's.
-        if time_history.exists() {
-            std::fs::remove_file(&time_history)?;
-        }
-    } else {
-        output::history::write_time_history(&time_history, &solved)?;
+    output::write_profile(&out.join("profile.csv"), &solved, case.fluid.density_kg_m3)?;
+    if !solved.solution.time_series.is_empty() {
+        output::history::write_time_history(&out.join("time-history.csv"), &solved)?;
     }
     for f in &s.fallbacks {
         eprintln!(
@@ -104,6 +100,23 @@ pub fn solve_case(
         );
     }
     Ok(solved)
+}
+
+/// A warning when the mean flow's lowest absolute pressure lies below the vapour pressure.
+pub fn cavitation_advice(case: &Case, s: &Summary) -> Option<String> {
+    s.cavitates.then(|| {
+        format!(
+            "cavitation: the lowest absolute pressure of the mean flow is {:.4e} Pa (at z = {:.4} m, r = {:.4} m), \
+             below the vapour pressure fluid.vapour_pressure = {} Pa with fluid.mean_pressure = {} Pa: \
+             the liquid would boil there and this single-phase answer does not hold; raise the charge \
+             pressure or lower the velocity (turbulent fluctuations start cavitation even earlier)",
+            s.min_absolute_pressure_pa,
+            s.min_pressure_at_m[0],
+            s.min_pressure_at_m[1],
+            case.pressure_level.vapour_pressure_pa,
+            case.pressure_level.mean_pressure_pa
+        )
+    })
 }
 
 /// A warning, naming `mesh.first_cell_yplus`, when the first-cell y+ on the port bore lies
@@ -140,10 +153,24 @@ pub fn yplus_advice(case: &Case, s: &Summary) -> Option<String> {
 }
 
 /// The `solve` subcommand.
-pub fn run(case: &Path, velocity: Option<f64>, out: &Path, quiet: bool) -> anyhow::Result<()> {
-    let case = read_case(case)?;
-    let solved = solve_case(&case, velocity, out, quiet)?;
+pub fn run(
+    case_path: &Path,
+    velocity: Option<f64>,
+    out: &Path,
+    quiet: bool,
+    existing: Existing,
+) -> anyhow::Result<()> {
+    let text = read_case_text(case_path)?;
+    let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
+    case_velocity(&case, velocity)?;
+    crate::estimate::announce(&case, 1)?;
+    let set = RunSet::open(out, "solve", &case.name, text.as_bytes(), existing)?;
+    let solved = solve_case(&case, velocity, set.dir(), quiet)?;
+    set.finish()?;
     if let Some(advice) = yplus_advice(&case, &solved.summary) {
+        eprintln!("warning: {advice}");
+    }
+    if let Some(advice) = cavitation_advice(&case, &solved.summary) {
         eprintln!("warning: {advice}");
     }
     if !solved.summary.converged {

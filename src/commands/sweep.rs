@@ -3,9 +3,10 @@
 //! collection, and the plots of figures E.8-E.12.
 
 use crate::case::{Case, CaseError};
-use crate::commands::solve::{read_case, yplus_advice};
+use crate::commands::solve::{read_case_text, yplus_advice};
 use crate::commands::verify;
 use crate::output::plots::{line_plot, Series};
+use crate::output::run_set::{Existing, RunSet};
 use crate::output::{table, vtu, write_fields, write_json};
 use crate::pipeline::{self, Solved, Summary};
 use anyhow::Context;
@@ -17,8 +18,10 @@ use std::path::Path;
 /// The outcome of a sweep: the points that produced a solution (converged or not), in velocity
 /// order, and the points whose solve failed (diverged) with their errors.
 pub struct SweepResult {
-    /// Solved points, converged or not.
-    pub points: Vec<Solved>,
+    /// Summaries of the solved points, converged or not.
+    pub points: Vec<Summary>,
+    /// The index in `flow.velocities` of each of `points`.
+    pub indices: Vec<usize>,
     /// (velocity in m/s, error) of every point that produced no solution.
     pub failed: Vec<(f64, anyhow::Error)>,
 }
@@ -37,8 +40,21 @@ impl SweepResult {
 
 /// Solves every velocity of the case in parallel; returns the point results in velocity order.
 pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<SweepResult> {
-    let velocities = &case.flow.velocities;
-    if velocities.is_empty() {
+    let all: Vec<usize> = (0..case.flow.velocities.len()).collect();
+    sweep_points(case, quiet, &all, &|_, _| Ok(()))
+}
+
+/// Solves the points `indices` of `flow.velocities` in parallel, handing each solution to
+/// `on_point` (its index and the solution) as soon as it is found, on the worker's thread;
+/// returns the summaries in the order of `indices`.
+pub fn sweep_points(
+    case: &Case,
+    quiet: bool,
+    indices: &[usize],
+    on_point: &(dyn Fn(usize, &Solved) -> anyhow::Result<()> + Sync),
+) -> anyhow::Result<SweepResult> {
+    let velocities: Vec<f64> = indices.iter().map(|&i| case.flow.velocities[i]).collect();
+    if case.flow.velocities.is_empty() {
         return Err(CaseError {
             key: "flow.velocities".to_string(),
             value: "[]".to_string(),
@@ -62,9 +78,10 @@ pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<SweepResult> {
     overall.set_prefix(case.name.clone());
     let style = ProgressStyle::with_template("  v = {prefix:>9} m/s [{bar:30}] {pos:>5} it  {msg}")
         .expect("template");
-    let results: Vec<anyhow::Result<Solved>> = velocities
+    let results: Vec<anyhow::Result<Summary>> = indices
         .par_iter()
-        .map(|&v| {
+        .zip(&velocities)
+        .map(|(&i, &v)| {
             let bar = bars.add(ProgressBar::new(case.solver.max_iterations as u64));
             bar.set_style(style.clone());
             bar.set_prefix(format!("{v}"));
@@ -96,17 +113,25 @@ pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<SweepResult> {
                     Err(e) => eprintln!("{} v = {v} m/s failed: {e:#}", case.name),
                 }
             }
-            solved.with_context(|| format!("sweep point v = {v} m/s"))
+            let summary = solved.and_then(|s| {
+                on_point(i, &s)?;
+                Ok(s.summary)
+            });
+            summary.with_context(|| format!("sweep point v = {v} m/s"))
         })
         .collect();
     overall.finish();
     let mut out = SweepResult {
         points: Vec::new(),
+        indices: Vec::new(),
         failed: Vec::new(),
     };
-    for (v, r) in velocities.iter().zip(results) {
+    for ((v, &i), r) in velocities.iter().zip(indices).zip(results) {
         match r {
-            Ok(s) => out.points.push(s),
+            Ok(s) => {
+                out.points.push(s);
+                out.indices.push(i);
+            }
             Err(e) => out.failed.push((*v, e)),
         }
     }
@@ -118,30 +143,110 @@ fn console_is_terminal() -> bool {
     std::io::stderr().is_terminal()
 }
 
-/// Writes the table, the fields of every point, the collection and the plots into `out`;
-/// `failed` lists the velocities (m/s) whose solve produced no solution.
+/// The file names of point `i` of a sweep: its fields and its summary (written last, so a
+/// summary on disk means the point is whole).
+pub fn point_files(i: usize) -> (String, String) {
+    (format!("fields-{i:02}.vtu"), format!("summary-{i:02}.json"))
+}
+
+/// Every file of point `i`: fields, walls, axial profile and (last) summary.
+pub fn all_point_files(i: usize) -> [String; 4] {
+    let (fields, summary) = point_files(i);
+    [
+        crate::output::wall_file_name(Path::new(&fields)),
+        format!("profile-{i:02}.csv"),
+        fields,
+        summary,
+    ]
+}
+
+/// `summary-NN.json`: a point's summary, the key of what it was solved from and, with
+/// `sweep --verify`, the grid-convergence study of its c.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+pub struct PointFile {
+    /// The figures of the solve.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// SHA-256 of the program version, the case without its velocity list, and this velocity:
+    /// `sweep --resume` keeps the point only when it is the same.
+    pub point_sha256: String,
+    /// With `--verify`: its ratio and the study (null inside when a coarser mesh gave no answer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_verification: Option<(f64, Option<solver::verification::Verification>)>,
+}
+
+/// The key of a sweep point: what its solution depends on. The case text is parsed and written
+/// back without `flow.velocities` and `flow.velocity`, so comments, layout and the rest of the
+/// list do not count.
+pub fn point_key(case_text: &str, velocity_m_s: f64) -> String {
+    let canonical = match case_text.parse::<toml::Table>() {
+        Ok(mut t) => {
+            if let Some(toml::Value::Table(flow)) = t.get_mut("flow") {
+                flow.remove("velocities");
+                flow.remove("velocity");
+            }
+            toml::to_string(&t).unwrap_or_else(|_| case_text.to_string())
+        }
+        Err(_) => case_text.to_string(),
+    };
+    crate::output::run_set::sha256_hex(
+        format!(
+            "portdamp {}\n{canonical}\nvelocity_bits {:016x}\n",
+            env!("CARGO_PKG_VERSION"),
+            velocity_m_s.to_bits()
+        )
+        .as_bytes(),
+    )
+}
+
+/// Writes point `i`'s fields and then its summary into `out`.
+pub fn write_point(
+    out: &Path,
+    i: usize,
+    solved: &Solved,
+    key: &str,
+    density_kg_m3: f64,
+) -> anyhow::Result<()> {
+    let (fields, summary) = point_files(i);
+    write_fields(&out.join(fields), solved, density_kg_m3)?;
+    crate::output::write_profile(
+        &out.join(format!("profile-{i:02}.csv")),
+        solved,
+        density_kg_m3,
+    )?;
+    write_json(
+        &out.join(summary),
+        &PointFile {
+            summary: solved.summary.clone(),
+            point_sha256: key.to_string(),
+            damping_verification: None,
+        },
+    )
+}
+
+/// Writes the table, the collection of the points' fields and the plots into `out`; `failed`
+/// lists the velocities (m/s) whose solve produced no solution. `points` are the summaries in
+/// velocity order with their point indices (the numbers of their files).
 pub fn write_sweep(
     case: &Case,
-    points: &[Solved],
+    points: &[(usize, Summary)],
     failed: &[f64],
     verified: Option<&[Option<solver::verification::Verification>]>,
     out: &Path,
 ) -> anyhow::Result<table::DampingJson> {
-    let summaries: Vec<Summary> = points.iter().map(|p| p.summary.clone()).collect();
+    let summaries: Vec<Summary> = points.iter().map(|p| p.1.clone()).collect();
     let mut json = table::damping_json(&summaries, case.fluid.density_kg_m3)?;
     json.failed_velocities_m_s = failed.to_vec();
+    json.port = case.hydraulic_port().map(table::PortDynamics::of);
     if let Some(v) = verified {
         for (row, v) in json.rows.iter_mut().zip(v) {
             row.damping_verification = Some(v.clone());
         }
     }
-    let mut entries = Vec::new();
-    for (i, p) in points.iter().enumerate() {
-        let file = format!("fields-{i:02}.vtu");
-        write_fields(&out.join(&file), p, case.fluid.density_kg_m3)?;
-        write_json(&out.join(format!("summary-{i:02}.json")), &p.summary)?;
-        entries.push((p.summary.velocity_m_s, file));
-    }
+    let entries: Vec<(f64, String)> = points
+        .iter()
+        .map(|(i, s)| (s.velocity_m_s, point_files(*i).0))
+        .collect();
     vtu::write_pvd(&out.join("sweep.pvd"), &entries)?;
     table::write_csv(&out.join("damping.csv"), &summaries)?;
     write_json(&out.join("damping.json"), &json)?;
@@ -189,18 +294,18 @@ pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
 /// points and both meshes in parallel. `None` where a coarser mesh gave no answer (warned).
 pub fn verify_points(
     case: &Case,
-    points: &[Solved],
+    points: &[Summary],
     ratio: f64,
 ) -> anyhow::Result<Vec<Option<solver::verification::Verification>>> {
     let family = verify::mesh_family(case, ratio)?;
     let jobs: Vec<(usize, usize)> = (0..points.len())
-        .filter(|&i| points[i].summary.converged)
+        .filter(|&i| points[i].converged)
         .flat_map(|i| [(i, 0), (i, 1)])
         .collect();
     let solved: Vec<anyhow::Result<Summary>> = jobs
         .par_iter()
         .map(|&(i, level)| {
-            let v = points[i].summary.velocity_m_s;
+            let v = points[i].velocity_m_s;
             verify::solve_all(std::slice::from_ref(&family[level]), v).map(|mut s| s.remove(0))
         })
         .collect();
@@ -210,7 +315,7 @@ pub fn verify_points(
             Ok(s) => coarser[i][level] = Some(s),
             Err(e) => eprintln!(
                 "warning: v = {} m/s: not verified: {e:#}",
-                points[i].summary.velocity_m_s
+                points[i].velocity_m_s
             ),
         }
     }
@@ -219,8 +324,8 @@ pub fn verify_points(
         .zip(coarser)
         .map(|(p, c)| match c {
             [Some(a), Some(b)] => {
-                let v = p.summary.velocity_m_s;
-                let r = verify::report(&family, &[a, b, p.summary.clone()], v, ratio)?;
+                let v = p.velocity_m_s;
+                let r = verify::report(&family, &[a, b, p.clone()], v, ratio)?;
                 Ok(r.quantities.get("damping_n_s_m").cloned())
             }
             _ => Ok(None),
@@ -228,30 +333,146 @@ pub fn verify_points(
         .collect()
 }
 
+/// How `sweep` treats its output folder.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepOptions {
+    /// Verify every point's c on two coarser meshes of this ratio (`--verify`).
+    pub verify: Option<f64>,
+    /// An earlier run in `--out`: refuse, replace (`--force`) or resume (`--resume`).
+    pub existing: Existing,
+    /// No progress bars.
+    pub quiet: bool,
+}
+
+/// The points of an earlier sweep in `set`'s folder that `sweep --resume` keeps: those whose
+/// summary and fields are both there and whose key is this case's at the same velocity.
+fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
+    keys.iter()
+        .enumerate()
+        .map(|(i, key)| {
+            let previous = set.previous();
+            if all_point_files(i)
+                .iter()
+                .any(|f| !previous.contains(f) || !set.dir().join(f).is_file())
+            {
+                return None;
+            }
+            let summary = point_files(i).1;
+            let text = std::fs::read_to_string(set.dir().join(&summary)).ok()?;
+            let point: PointFile = serde_json::from_str(&text).ok()?;
+            (point.point_sha256 == *key).then_some(point)
+        })
+        .collect()
+}
+
 /// The `sweep` subcommand; with `verify = Some(ratio)` every point's c is verified on two
 /// coarser meshes (`verify`'s family) and its GCI goes into `damping.json`.
-pub fn run(case_path: &Path, out: &Path, quiet: bool, verify: Option<f64>) -> anyhow::Result<()> {
-    let case = read_case(case_path)?;
-    if let Some(ratio) = verify {
+pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Result<()> {
+    let text = read_case_text(case_path)?;
+    let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
+    if let Some(ratio) = options.verify {
         verify::mesh_family(&case, ratio)?;
     }
-    let result = sweep(&case, quiet)?;
+    if case.flow.velocities.is_empty() {
+        return Err(sweep(&case, true).err().expect("an empty sweep is refused"));
+    }
+    crate::estimate::announce(&case, case.flow.velocities.len())?;
+    let set = RunSet::open(out, "sweep", &case.name, text.as_bytes(), options.existing)?;
+    let out = set.dir().to_path_buf();
+    let keys: Vec<String> = case
+        .flow
+        .velocities
+        .iter()
+        .map(|&v| point_key(&text, v))
+        .collect();
+    let mut kept = if options.existing == Existing::Resume {
+        resumable(&set, &keys)
+    } else {
+        vec![None; keys.len()]
+    };
+    let todo: Vec<usize> = (0..keys.len()).filter(|&i| kept[i].is_none()).collect();
+    for (i, p) in kept.iter().enumerate() {
+        if p.is_some() {
+            for f in all_point_files(i) {
+                set.adopt(&f);
+            }
+        }
+    }
+    if options.existing == Existing::Resume {
+        eprintln!(
+            "resume: {} of {} point(s) kept from the earlier run, {} to solve",
+            keys.len() - todo.len(),
+            keys.len(),
+            todo.len()
+        );
+    }
+    let rho = case.fluid.density_kg_m3;
+    let result = sweep_points(&case, options.quiet, &todo, &|i, solved| {
+        write_point(&out, i, solved, &keys[i], rho)
+    })?;
     let failed: Vec<f64> = result.failed.iter().map(|f| f.0).collect();
     for (v, e) in &result.failed {
         eprintln!("error: sweep point v = {v} m/s produced no solution and is not in damping.csv (listed in damping.json): {e:#}");
     }
-    if result.points.is_empty() {
+    for (&i, s) in result.indices.iter().zip(&result.points) {
+        kept[i] = Some(PointFile {
+            summary: s.clone(),
+            point_sha256: keys[i].clone(),
+            damping_verification: None,
+        });
+    }
+    let points: Vec<(usize, Summary)> = kept
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| p.as_ref().map(|p| (i, p.summary.clone())))
+        .collect();
+    if points.is_empty() {
         return Err(result
             .into_error()
             .unwrap_or_else(|| anyhow::anyhow!("no sweep point produced a solution")));
     }
-    let verified = match verify {
-        Some(ratio) => Some(verify_points(&case, &result.points, ratio)?),
+    let verified = match options.verify {
+        Some(ratio) => {
+            // Points verified with this ratio in an earlier run keep their study.
+            let need: Vec<usize> = points
+                .iter()
+                .map(|p| p.0)
+                .filter(|&i| {
+                    kept[i]
+                        .as_ref()
+                        .and_then(|p| p.damping_verification.as_ref())
+                        .is_none_or(|(r, _)| *r != ratio)
+                })
+                .collect();
+            let summaries: Vec<Summary> = need
+                .iter()
+                .map(|&i| kept[i].as_ref().expect("kept").summary.clone())
+                .collect();
+            let studies = verify_points(&case, &summaries, ratio)?;
+            for (&i, study) in need.iter().zip(studies) {
+                let p = kept[i].as_mut().expect("kept");
+                p.damping_verification = Some((ratio, study));
+                write_json(&out.join(point_files(i).1), p)?;
+            }
+            Some(
+                points
+                    .iter()
+                    .map(|(i, _)| {
+                        kept[*i]
+                            .as_ref()
+                            .and_then(|p| p.damping_verification.clone())
+                            .and_then(|(_, v)| v)
+                    })
+                    .collect::<Vec<_>>(),
+            )
+        }
         None => None,
     };
-    let json = write_sweep(&case, &result.points, &failed, verified.as_deref(), out)?;
-    report(&case, &result.points, &json, out);
-    let all_unconverged = result.points.iter().all(|p| !p.summary.converged);
+    let json = write_sweep(&case, &points, &failed, verified.as_deref(), &out)?;
+    let summaries: Vec<Summary> = points.iter().map(|p| p.1.clone()).collect();
+    set.finish()?;
+    report(&case, &summaries, &json, &out);
+    let all_unconverged = summaries.iter().all(|p| !p.converged);
     match result.into_error() {
         Some(e) => Err(e),
         // No answer at any velocity: the table is written, marked, and the sweep failed.
@@ -269,7 +490,7 @@ fn result_iterations(json: &table::DampingJson) -> usize {
 }
 
 /// Prints the table and flags unconverged points and a bore y+ outside the model's valid range.
-pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &Path) {
+pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &Path) {
     println!(
         "{}: {}, {} ends ({}), {} cells",
         json.name,
@@ -282,8 +503,7 @@ pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &P
         "{:>12} {:>12} {:>12} {:>12} {:>11} {:>12} {:>9}",
         "v [m/s]", "dp_in [Pa]", "dp_out [Pa]", "dp_tot [Pa]", "F_z [N]", "c [N s/m]", "converged"
     );
-    for (p, row) in points.iter().zip(&json.rows) {
-        let s = &p.summary;
+    for (s, row) in points.iter().zip(&json.rows) {
         let gci = match &row.damping_verification {
             None => String::new(),
             Some(None) => "  c not verified".to_string(),
@@ -303,10 +523,25 @@ pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &P
             s.converged
         );
     }
-    println!(
-        "force law F = c_lin v + c_quad v|v|: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
-        json.c_lin_n_s_m, json.c_quad_n_s2_m2, json.r_squared, json.fit_rows
-    );
+    if json.fit_rows == 0 {
+        println!("force law F = c_lin v + c_quad v|v|: not fitted (it needs converged rows at two distinct speeds)");
+    } else {
+        println!(
+            "force law F = c_lin v + c_quad v|v|: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
+            json.c_lin_n_s_m, json.c_quad_n_s2_m2, json.r_squared, json.fit_rows
+        );
+    }
+    if let Some(p) = &json.port {
+        println!(
+            "port for the absorber dynamics: D = {} m, d = {} m, equivalent length int A_d/A dz = {:.6} m, \
+             area ratio (D/d)^2 = {:.4}, port fluid mass rho A_d L_eq = {:.5} kg (in damping.json)",
+            p.hydraulic.reservoir_diameter_m,
+            p.hydraulic.port_diameter_m,
+            p.hydraulic.port_length_m,
+            p.area_ratio,
+            p.port_fluid_mass_kg
+        );
+    }
     if !json.unconverged_velocities_m_s.is_empty() {
         eprintln!(
             "warning: {} point(s) did not converge and are marked converged = false in the table: {:?} m/s",
@@ -315,8 +550,11 @@ pub fn report(case: &Case, points: &[Solved], json: &table::DampingJson, out: &P
         );
     }
     for p in points {
-        if let Some(advice) = yplus_advice(case, &p.summary) {
-            eprintln!("warning: v = {} m/s: {advice}", p.summary.velocity_m_s);
+        if let Some(advice) = crate::commands::solve::cavitation_advice(case, p) {
+            eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
+        }
+        if let Some(advice) = yplus_advice(case, p) {
+            eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
         }
     }
     println!(

@@ -1,6 +1,7 @@
 //! `portdamp validate [--quick] [--out DIR]`: the validation table and `validation.json`.
 
 use crate::case::CaseError;
+use crate::output::run_set::{Existing, RunSet};
 use crate::output::write_json;
 use crate::validate;
 use crate::validate::battery;
@@ -8,7 +9,19 @@ use rayon::prelude::*;
 use std::path::Path;
 
 /// The `validate` subcommand: exit code 4 when a check fails.
-pub fn run(quick: bool, out: &Path) -> anyhow::Result<bool> {
+pub fn run(quick: bool, out: &Path, existing: Existing) -> anyhow::Result<bool> {
+    let set = RunSet::open(
+        out,
+        "validate",
+        if quick {
+            "validate --quick"
+        } else {
+            "validate"
+        },
+        b"",
+        existing,
+    )?;
+    let out = set.dir().to_path_buf();
     let report = validate::run(quick, true)?;
     print!("{}", report.table());
     for n in &report.notes {
@@ -16,6 +29,7 @@ pub fn run(quick: bool, out: &Path) -> anyhow::Result<bool> {
     }
     println!("{:.1} s", report.wall_seconds);
     write_json(&out.join("validation.json"), &report)?;
+    set.finish()?;
     Ok(report.passed())
 }
 
@@ -56,7 +70,17 @@ pub fn battery(
     n_ports: usize,
     rans: &battery::Rans,
     out: &Path,
+    existing: Existing,
 ) -> anyhow::Result<bool> {
+    let settings = format!("seed {seed}, ports {n_ports}, {rans:?}");
+    let set = RunSet::open(
+        out,
+        "validate --battery",
+        "battery",
+        settings.as_bytes(),
+        existing,
+    )?;
+    let out = set.dir().to_path_buf();
     let start = std::time::Instant::now();
     let ports = battery::designer_ports(seed, n_ports);
     let points = battery::points(&ports);
@@ -92,5 +116,6 @@ pub fn battery(
             wall_seconds: start.elapsed().as_secs_f64(),
         },
     )?;
+    set.finish()?;
     Ok(rows.iter().all(|r| r.ok))
 }

@@ -9,6 +9,7 @@
 
 use crate::case::{Case, CaseError};
 use crate::output;
+use crate::output::run_set::{Existing, RunSet};
 use crate::pipeline::{self, Summary};
 use anyhow::Context;
 use rayon::prelude::*;
@@ -251,12 +252,22 @@ pub fn table(r: &VerifyReport) -> String {
 }
 
 /// The `verify` subcommand.
-pub fn run(case: &Path, velocity: Option<f64>, ratio: f64, out: &Path) -> anyhow::Result<()> {
-    let case = crate::commands::solve::read_case(case)?;
+pub fn run(
+    case_path: &Path,
+    velocity: Option<f64>,
+    ratio: f64,
+    out: &Path,
+    existing: Existing,
+) -> anyhow::Result<()> {
+    let text = crate::commands::solve::read_case_text(case_path)?;
+    let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     let v = crate::commands::solve::case_velocity(&case, velocity)?;
+    mesh_family(&case, ratio)?;
+    crate::estimate::announce(&case, 3)?;
+    let set = RunSet::open(out, "verify", &case.name, text.as_bytes(), existing)?;
     let report = verify(&case, v, ratio)?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    output::write_json(&out.join("verify.json"), &report)?;
+    output::write_json(&set.dir().join("verify.json"), &report)?;
+    set.finish()?;
     print!("{}", table(&report));
     Ok(())
 }

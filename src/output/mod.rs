@@ -5,6 +5,7 @@ pub mod frf;
 pub mod history;
 pub mod openfoam;
 pub mod plots;
+pub mod run_set;
 pub mod table;
 pub mod vtu;
 
@@ -13,17 +14,42 @@ use anyhow::Context;
 use geometry::{R, Z};
 use std::path::Path;
 
-/// Writes `bytes` to `path` through a temporary sibling and a rename.
+/// Writes `bytes` to `path` through a hidden temporary sibling, synced, and a rename, so a
+/// reader (ParaView watching a folder) never sees half a file; the temporary is removed on
+/// every failure, and the file is recorded in the open output sets that hold it.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    use std::io::Write;
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    let name = path
+        .file_name()
+        .with_context(|| format!("output path {} has no file name", path.display()))?
+        .to_string_lossy();
+    let tmp = dir.join(format!(
+        ".{name}.tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(bytes)?;
+        // A full disk may report itself only here, on delayed allocation.
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))?;
+    run_set::record(path);
     Ok(())
 }
 
@@ -130,7 +156,7 @@ pub fn write_phase_fields(
 }
 
 /// `fields.vtu` -> `walls.vtu`, `fields-03.vtu` -> `walls-03.vtu`.
-fn wall_file_name(fields_path: &Path) -> String {
+pub fn wall_file_name(fields_path: &Path) -> String {
     let stem = fields_path
         .file_stem()
         .and_then(|s| s.to_str())
@@ -168,4 +194,38 @@ fn write_walls(path: &Path, solved: &Solved, points: &[[f64; 2]]) -> anyhow::Res
         },
     ];
     vtu::write_boundary_vtu(path, points, &lines, &fields)
+}
+
+/// Header of the axial profile CSV.
+pub const PROFILE_HEADER: &str = "z_m,area_m2,p_static_pa,p_total_pa,u_bulk_m_s";
+
+/// Writes the axial profile of a solve: on every face plane across the whole flow, its z (m,
+/// the case's axis), flow area, area-averaged static pressure, flux-weighted total pressure and
+/// bulk velocity (signed along the case's +z), so friction slopes and loss coefficients can be
+/// read without VTK.
+pub fn write_profile(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow::Result<()> {
+    let mesh = &solved.solver.mesh;
+    let z_max = mesh.mesh.points.iter().fold(0.0f64, |m, p| m.max(p[Z]));
+    let mut planes = solver::report::axial_profile(mesh, &solved.solution.flow, density_kg_m3);
+    // A mirrored (reverse-flow) solve is mapped back: z -> z_max - z, u_z -> -u_z.
+    if solved.mirrored {
+        for p in &mut planes {
+            p.z_m = z_max - p.z_m;
+            p.u_bulk_m_s = -p.u_bulk_m_s;
+        }
+        planes.reverse();
+    }
+    let mut text = format!("{PROFILE_HEADER}\n");
+    for p in &planes {
+        let row = [p.z_m, p.area_m2, p.p_static_pa, p.p_total_pa, p.u_bulk_m_s];
+        anyhow::ensure!(
+            row.iter().all(|v| v.is_finite()),
+            "non-finite value in the axial profile at z = {} m",
+            p.z_m
+        );
+        let cols: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+        text.push_str(&cols.join(","));
+        text.push('\n');
+    }
+    write_atomic(path, text.as_bytes())
 }

@@ -51,18 +51,14 @@ fn atomic_svg(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension("svg.tmp");
+    let mut svg = String::new();
     {
-        let root = SVGBackend::new(&tmp, (800, 560)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
         root.fill(&WHITE)?;
         draw(&root)?;
         root.present()?;
     }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+    super::write_atomic(path, svg.as_bytes())
 }
 
 /// Writes an SVG line plot with markers of `series` to `path`.

@@ -53,12 +53,38 @@ pub struct DampingJson {
     pub r_squared: f64,
     /// Rows used by the fit (the converged ones).
     pub fit_rows: usize,
+    /// What the absorber dynamics needs of the port (`frf` takes it from here when the model
+    /// file has neither `[hydraulic]` nor `[model.absorber]`); null for a plain pipe.
+    pub port: Option<PortDynamics>,
     /// Rows whose solve did not converge (kept in the table, marked `converged = false`).
     pub unconverged_velocities_m_s: Vec<f64>,
     /// Velocities whose solve diverged and produced no solution (not in the CSV: no finite values).
     pub failed_velocities_m_s: Vec<f64>,
     /// All rows, in velocity order.
     pub rows: Vec<JsonRow>,
+}
+
+/// The port's figures for the absorber dynamics.
+#[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
+pub struct PortDynamics {
+    /// Reservoir diameter D, narrowest-bore diameter d, the bore-equivalent length
+    /// `L_eq = int A_d / A(z) dz` as `port_length_m`, and the fluid density: `[hydraulic]`.
+    pub hydraulic: dynamics::HydraulicPort,
+    /// Area ratio `(D/d)^2`, the lever `R/r`.
+    pub area_ratio: f64,
+    /// Mass of the port fluid `rho A_d L_eq`, kg.
+    pub port_fluid_mass_kg: f64,
+}
+
+impl PortDynamics {
+    /// The figures of `port`.
+    pub fn of(port: dynamics::HydraulicPort) -> PortDynamics {
+        PortDynamics {
+            hydraulic: port,
+            area_ratio: port.area_ratio(),
+            port_fluid_mass_kg: port.port_fluid_mass_kg(),
+        }
+    }
 }
 
 /// The CSV row of a point summary.
@@ -96,7 +122,11 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
     let good: Vec<&Summary> = summaries.iter().filter(|s| s.converged).collect();
     let v: Vec<f64> = good.iter().map(|s| s.velocity_m_s).collect();
     let f: Vec<f64> = good.iter().map(|s| s.force_z_n).collect();
-    let fit = if v.len() >= 2 {
+    // The two-term law needs two distinct speeds (rows at +v and -v alone do not separate them).
+    let mut speeds: Vec<f64> = v.iter().map(|x| x.abs()).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let fit = if speeds.len() >= 2 {
         Some(fit_force_law(&v, &f).map_err(|e| anyhow::anyhow!("force-law fit: {e}"))?)
     } else {
         None
@@ -110,6 +140,7 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
         c_quad_n_s2_m2: fit.map_or(0.0, |f| f.law.quadratic_n_s2_m2),
         r_squared: fit.map_or(0.0, |f| f.r_squared),
         fit_rows: fit.map_or(0, |f| f.rows),
+        port: None,
         unconverged_velocities_m_s: summaries
             .iter()
             .filter(|s| !s.converged)

@@ -28,12 +28,11 @@
 //! invalid input (non-finite values, wrong lengths, bad indices) an error is returned and
 //! nothing is written.
 
+use super::write_atomic;
 use anyhow::{bail, ensure, Context, Result};
 use std::collections::HashSet;
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// One cell-data array: `components` values per cell (1 = scalar, 3 = vector), row-major.
 ///
@@ -346,45 +345,11 @@ fn push_base64(out: &mut String, bytes: &[u8]) {
     }
 }
 
-/// Writes `contents` to a hidden temporary file next to `path`, syncs it, and renames it over
-/// `path`, so readers (ParaView watching a running simulation) never see a partial file.
-/// Creates the parent directory if needed; the temporary file is removed on failure.
-fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let file_name = path
-        .file_name()
-        .with_context(|| format!("output path {} has no file name", path.display()))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}-{}",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("writing {}", path.display()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::PathBuf;
+    use std::sync::atomic::{AtomicU64, Ordering};
     use vtkio::model::{
         Attribute, CellType, DataSet, ElementType, IOBuffer, Piece, UnstructuredGridPiece,
         VertexNumbers, Vtk,

@@ -42,12 +42,27 @@ pub struct Check {
     pub reference: f64,
     /// `(computed - reference) / reference`.
     pub relative_error: f64,
-    /// Allowed |relative error| (or, for an inequality, the bound it is checked against).
+    /// Allowed |relative error| (0 for an inequality).
     pub tolerance: f64,
+    /// What is checked: `relative` (|rel. err| <= tolerance), `at-most` or `at-least` (the
+    /// computed value against `reference` as a bound).
+    pub kind: CheckKind,
     /// Whether the check passed.
     pub pass: bool,
     /// Where the reference comes from, or what an inequality means.
     pub note: String,
+}
+
+/// The comparison a check makes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CheckKind {
+    /// `|computed / reference - 1| <= tolerance`.
+    Relative,
+    /// `computed <= reference`.
+    AtMost,
+    /// `computed >= reference`.
+    AtLeast,
 }
 
 impl Check {
@@ -68,6 +83,7 @@ impl Check {
             reference,
             relative_error,
             tolerance,
+            kind: CheckKind::Relative,
             pass: relative_error.abs() <= tolerance,
             note: note.to_string(),
         }
@@ -105,6 +121,11 @@ impl Check {
                 computed - bound
             },
             tolerance: 0.0,
+            kind: if upper {
+                CheckKind::AtMost
+            } else {
+                CheckKind::AtLeast
+            },
             pass: if upper {
                 computed <= bound
             } else {
@@ -143,18 +164,28 @@ impl Report {
 /// The checks as a table, one row each, and the pass and fail counts.
 pub fn table(checks: &[Check]) -> String {
     let mut out = format!(
-        "{:<34} {:<34} {:>13} {:>13} {:>10} {:>9}  {}\n",
+        "{:<34} {:<34} {:>13} {:>16} {:>10} {:>9}  {}\n",
         "case", "quantity", "computed", "reference", "rel. err", "tol", "result"
     );
     for c in checks {
+        // An inequality shows its bound with the comparison, and no error or tolerance.
+        let (reference, error, tolerance) = match c.kind {
+            CheckKind::Relative => (
+                format!("{:.5e}", c.reference),
+                format!("{:+.4}", c.relative_error),
+                format!("{:.3}", c.tolerance),
+            ),
+            CheckKind::AtMost => (format!("<= {:.5e}", c.reference), "-".into(), "-".into()),
+            CheckKind::AtLeast => (format!(">= {:.5e}", c.reference), "-".into(), "-".into()),
+        };
         out.push_str(&format!(
-            "{:<34} {:<34} {:>13.5e} {:>13.5e} {:>+10.4} {:>9.3}  {}\n",
+            "{:<34} {:<34} {:>13.5e} {:>16} {:>10} {:>9}  {}\n",
             c.case,
             c.quantity,
             c.computed,
-            c.reference,
-            c.relative_error,
-            c.tolerance,
+            reference,
+            error,
+            tolerance,
             if c.pass { "pass" } else { "FAIL" }
         ));
     }

@@ -63,7 +63,7 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
             true,
             "every point yields a solution",
         ));
-        Ok(r.points.into_iter().map(|p| p.summary).collect())
+        Ok(r.points)
     };
     let s = points(&sudden)?;
     let c = points(&conical)?;
@@ -165,8 +165,13 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
         ));
         for r in rows.iter() {
             notes.push(format!(
-                "{name} v = {} m/s: {} iterations, {:.2} s, convergence {:?}, integral variation {:?}, final residuals {:?}",
-                r.velocity_m_s, r.iterations, r.wall_seconds, r.convergence, r.integral_variation, r.final_residuals
+                "{name} v = {} m/s: {} iterations, {:.2} s, convergence {}, integral variation {}, final residuals {}",
+                r.velocity_m_s,
+                r.iterations,
+                r.wall_seconds,
+                r.convergence.name(),
+                r.integral_variation.map_or("-".to_string(), |x| format!("{x:.2e}")),
+                r.final_residuals
             ));
         }
     }
@@ -177,8 +182,8 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
         let v = 0.05;
         let r = pipeline::solve(&open, v, |_| {})?.summary;
         notes.push(format!(
-            "comparison, open outlet, {} v = {v} m/s: dp_inlet {:.0} Pa, dp_outlet {:.0} Pa, dp_total {:.0} Pa, F_z {:.1} N, c {:.0} N s/m, converged {} ({:?})",
-            case.name, r.dp_inlet_pa, r.dp_outlet_pa, r.dp_total_pa, r.force_z_n, r.damping_n_s_m, r.converged, r.convergence
+            "comparison, open outlet, {} v = {v} m/s: dp_inlet {:.0} Pa, dp_outlet {:.0} Pa, dp_total {:.0} Pa, F_z {:.1} N, c {:.0} N s/m, converged {} ({})",
+            case.name, r.dp_inlet_pa, r.dp_outlet_pa, r.dp_total_pa, r.force_z_n, r.damping_n_s_m, r.converged, r.convergence.name()
         ));
     }
     if !quick {
@@ -190,8 +195,8 @@ pub fn checks(quick: bool) -> anyhow::Result<(Vec<Check>, Vec<String>)> {
             case.solver.max_iterations = 6000;
             let r = pipeline::solve(&case, v, |_| {})?.summary;
             notes.push(format!(
-                "refinement sudden v = {v}: radial_cells {n}, {} cells, dp_total {:.6e} Pa, force_z {:.6e} N, converged {} ({:?}), {} iterations",
-                r.cells, r.dp_total_pa, r.force_z_n, r.converged, r.convergence, r.iterations
+                "refinement sudden v = {v}: radial_cells {n}, {} cells, dp_total {:.6e} Pa, force_z {:.6e} N, converged {} ({}), {} iterations",
+                r.cells, r.dp_total_pa, r.force_z_n, r.converged, r.convergence.name(), r.iterations
             ));
             values.push((r.dp_total_pa, r.force_z_n));
         }

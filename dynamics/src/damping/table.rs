@@ -135,6 +135,9 @@ impl DampingTable {
         text: &str,
     ) -> Result<(Self, Vec<SkippedRow>), DampingTableError> {
         let rows = parse_rows(text)?;
+        if !rows.is_empty() && rows.iter().all(|r| !r.converged) {
+            return Err(DampingTableError::AllUnconverged { rows: rows.len() });
+        }
         let skipped = rows
             .iter()
             .enumerate()
@@ -178,11 +181,34 @@ pub(crate) fn distinct_speeds(velocities: impl Iterator<Item = f64>) -> Vec<f64>
     speeds
 }
 
+/// Smallest non-zero |velocity| of a row, m/s: 1 nm/s, below any motion of an absorber sleeve
+/// (and far above the range where `v |v|` underflows in the force-law fit).
+pub const MIN_SPEED_M_S: f64 = 1e-9;
+/// Largest |velocity| of a row, m/s: no liquid is pumped through a port at 1 km/s.
+pub const MAX_SPEED_M_S: f64 = 1e3;
+
 fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
     for (value, column) in r.values().into_iter().zip(COLUMNS) {
         if !value.is_finite() {
             return Err(DampingTableError::NotFinite { row, column, value });
         }
+    }
+    let v = r.velocity_m_s;
+    if v != 0.0 && !(MIN_SPEED_M_S..=MAX_SPEED_M_S).contains(&v.abs()) {
+        return Err(DampingTableError::Speed {
+            row,
+            velocity_m_s: v,
+            min: MIN_SPEED_M_S,
+            max: MAX_SPEED_M_S,
+        });
+    }
+    if v != 0.0 && (r.force_z_n * v < 0.0 || r.damping_n_s_m < 0.0) {
+        return Err(DampingTableError::NegativeDamping {
+            row,
+            velocity_m_s: v,
+            force_z_n: r.force_z_n,
+            damping_n_s_m: r.damping_n_s_m,
+        });
     }
     if !r.converged {
         return Err(DampingTableError::Unconverged {

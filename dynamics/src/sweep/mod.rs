@@ -71,11 +71,11 @@ impl FrequencyGrid {
                 &allowed,
             ));
         }
-        if self.points < 2 {
+        if !(2..=MAX_FREQUENCY_POINTS).contains(&self.points) {
             return Err(DynamicsError::range(
                 "frequency.points",
                 self.points,
-                "must be >= 2",
+                &format!("must be in [2, {MAX_FREQUENCY_POINTS}]"),
             ));
         }
         Ok(())
@@ -89,6 +89,10 @@ impl FrequencyGrid {
             .collect()
     }
 }
+
+/// Most frequencies of one sweep: a 1 mHz step over 100 Hz, finer than any notch of a damped
+/// absorber needs; the frf.csv of this many rows is about 30 MB.
+pub const MAX_FREQUENCY_POINTS: usize = 100_000;
 
 /// What to include in a sweep besides the system itself.
 #[derive(Debug, Clone, Copy)]

@@ -109,6 +109,18 @@ pub enum SweepWarning {
         /// Which quantity.
         what: String,
     },
+    /// The isolation frequency lies outside the swept frequencies.
+    IsolationOutsideRange {
+        /// The isolation frequency, Hz.
+        isolation_hz: f64,
+        /// First and last swept frequency, Hz.
+        range_hz: (f64, f64),
+    },
+    /// The force transmissibility has no interior minimum in the swept range: no notch.
+    NoNotch {
+        /// First and last swept frequency, Hz.
+        range_hz: (f64, f64),
+    },
 }
 
 /// Everything a sweep computes, columnar over `frequency_hz`.
@@ -160,7 +172,7 @@ impl std::fmt::Display for SweepWarning {
                 last_hz,
             } => write!(
                 f,
-                "{points} frequencies between {first_hz} and {last_hz} Hz lie outside the spring \
+                "{points} frequencies between {first_hz:.3} and {last_hz:.3} Hz lie outside the spring \
                  table: its end values were used"
             ),
             SweepWarning::DamperVelocityOutOfRange {
@@ -171,14 +183,27 @@ impl std::fmt::Display for SweepWarning {
                 table_range_m_s: (lo, hi),
             } => write!(
                 f,
-                "at {points} frequencies between {first_hz} and {last_hz} Hz the damper velocity \
-                 amplitude (up to {max_velocity_m_s} m/s) lies outside the damping table's \
-                 {lo}..{hi} m/s"
+                "at {points} frequencies between {first_hz:.3} and {last_hz:.3} Hz the damper velocity \
+                 amplitude (up to {max_velocity_m_s:.3e} m/s) lies outside the damping table's \
+                 {lo:.3e}..{hi:.3e} m/s: the table's end values were extrapolated"
             ),
             SweepWarning::NoIsolationFrequency { message } => write!(f, "{message}"),
             SweepWarning::FixedPointNotConverged { what } => {
                 write!(f, "the frequency-dependent {what} did not settle")
             }
+            SweepWarning::IsolationOutsideRange {
+                isolation_hz,
+                range_hz: (a, b),
+            } => write!(
+                f,
+                "the isolation frequency {isolation_hz:.3} Hz lies outside the swept {a:.3}-{b:.3} Hz: \
+                 widen frequency.start_hz / frequency.stop_hz to see the notch"
+            ),
+            SweepWarning::NoNotch { range_hz: (a, b) } => write!(
+                f,
+                "the force transmissibility has no minimum inside the swept {a:.3}-{b:.3} Hz: no notch \
+                 reported; widen frequency.start_hz / frequency.stop_hz"
+            ),
         }
     }
 }

@@ -68,6 +68,21 @@ pub(super) fn summarise(
     }
     out.notch = find_notch(out);
     out.peaks = find_peaks(out);
+    if let (Some(&a), Some(&b)) = (out.frequency_hz.first(), out.frequency_hz.last()) {
+        if let Some(fa) = out
+            .isolation_frequency_hz
+            .filter(|fa| !(a..=b).contains(fa))
+        {
+            out.warnings.push(SweepWarning::IsolationOutsideRange {
+                isolation_hz: fa,
+                range_hz: (a, b),
+            });
+        }
+        if out.notch.is_none() {
+            out.warnings
+                .push(SweepWarning::NoNotch { range_hz: (a, b) });
+        }
+    }
     range_warnings(options, out);
     Ok(())
 }

@@ -1,0 +1,497 @@
+//! Output sets a user reads together: the manifest lists exactly the run's files with their
+//! hashes, an earlier run is refused or replaced (never mixed in), a second writer is locked
+//! out, a killed sweep resumes with its solved points untouched and ends with the table a clean
+//! sweep gives, a full disk leaves no manifest and no temporary files, and readers refuse
+//! broken sets. All on laminar designer ports of the battery generator (not the seed ports).
+
+mod common;
+
+use portdamp::validate::battery::{self, DesignerPort, Point};
+use sha2::{Digest, Sha256};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_portdamp");
+
+fn ports() -> Vec<DesignerPort> {
+    battery::designer_ports(battery::SEED, battery::PORTS)
+}
+
+/// A laminar sweep case of designer port `i` at `n` velocities from 0.4 to 1.6 times its
+/// laminar point, on a mesh of `radial` cells.
+fn sweep_case(i: usize, n: usize, radial: usize) -> String {
+    let ports = ports();
+    let point = Point::laminar_closed(i);
+    let v = ports[i].velocity(&point);
+    let list: Vec<String> = (0..n)
+        .map(|k| format!("{:.8}", v * (0.4 + 1.2 * k as f64 / (n.max(2) - 1) as f64)))
+        .collect();
+    let text = ports[i].case_toml(&point);
+    text.replace(
+        "[flow]\n",
+        &format!("[flow]\nvelocities = [{}]\n", list.join(", ")),
+    ) + &format!("[mesh]\nradial_cells = {radial}\n")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("run portdamp")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Every file under `dir`, relative, `/`-separated, hidden ones included.
+fn all_files(dir: &Path) -> BTreeSet<String> {
+    fn walk(root: &Path, d: &Path, out: &mut BTreeSet<String>) {
+        for e in std::fs::read_dir(d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                let rel = p.strip_prefix(root).unwrap();
+                out.insert(rel.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+    let mut out = BTreeSet::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The manifest of a complete set lists exactly the visible files beside it (every one but
+/// itself), each with its size and SHA-256, and names the case by the hash of its file.
+fn assert_complete_set(dir: &Path, case_file: &Path) {
+    let m = manifest(dir);
+    assert_eq!(m["complete"], true);
+    assert_eq!(
+        m["case_sha256"].as_str().unwrap(),
+        hex(&std::fs::read(case_file).unwrap())
+    );
+    let listed: BTreeSet<String> = m["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            let name = f["name"].as_str().unwrap();
+            let bytes = std::fs::read(dir.join(name)).unwrap();
+            assert_eq!(f["bytes"].as_u64().unwrap(), bytes.len() as u64, "{name}");
+            assert_eq!(f["sha256"].as_str().unwrap(), hex(&bytes), "{name}");
+            name.to_string()
+        })
+        .collect();
+    let on_disk: BTreeSet<String> = all_files(dir)
+        .into_iter()
+        .filter(|f| !f.split('/').any(|c| c.starts_with('.')) && f != "manifest.json")
+        .collect();
+    assert_eq!(listed, on_disk, "manifest against the folder");
+    let hidden: Vec<String> = all_files(dir)
+        .into_iter()
+        .filter(|f| f.contains(".tmp-") || f.ends_with(".portdamp-journal"))
+        .collect();
+    assert!(hidden.is_empty(), "left behind: {hidden:?}");
+}
+
+#[test]
+fn a_sweep_set_is_complete_and_an_earlier_one_is_refused_or_replaced() {
+    let dir = common::scratch("sets", "replace");
+    let out = dir.join("out");
+    let seven = write_case(&dir, "seven.toml", &sweep_case(3, 7, 8));
+    let o = run(&["sweep", s(&seven), "--quiet", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&out, &seven);
+    assert!(out.join("summary-06.json").is_file());
+
+    // A second run into the folder is refused before any computation, naming --out and --force.
+    let three = write_case(&dir, "three.toml", &sweep_case(3, 3, 8));
+    let before = std::fs::read(out.join("damping.csv")).unwrap();
+    let o = run(&["sweep", s(&three), "--quiet", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--out") && e.contains("--force") && e.contains("earlier run"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(out.join("damping.csv")).unwrap(), before);
+    assert_complete_set(&out, &seven);
+
+    // --force replaces it: the 3-point set holds no file of the 7-point one.
+    let o = run(&["sweep", s(&three), "--quiet", "--force", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&out, &three);
+    assert!(!out.join("summary-03.json").exists());
+    assert!(!out.join("fields-06.vtu").exists());
+    let csv = std::fs::read_to_string(out.join("damping.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3, "{csv}");
+
+    // A user's own file in the folder is neither listed nor removed.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = run(&["sweep", s(&seven), "--quiet", "--force", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let names: Vec<String> = manifest(&out)["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap().to_string())
+        .collect();
+    assert!(!names.contains(&"notes.txt".to_string()));
+}
+
+/// Waits (at most 120 s) until `path` exists.
+fn wait_for(path: &Path) {
+    let start = std::time::Instant::now();
+    while !path.exists() {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "{} never appeared",
+            path.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+#[test]
+fn a_killed_sweep_resumes_with_its_points_untouched_and_the_clean_table() {
+    let dir = common::scratch("sets", "resume");
+    let case = write_case(&dir, "case.toml", &sweep_case(6, 6, 22));
+    let out = dir.join("out");
+    let mut child = Command::new(BIN)
+        .args(["sweep", s(&case), "--quiet", "--out", s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill -9 as soon as one point is whole (its summary is written last).
+    let start = std::time::Instant::now();
+    let first = loop {
+        let done: Vec<usize> = (0..6)
+            .filter(|i| out.join(format!("summary-{i:02}.json")).exists())
+            .collect();
+        if let Some(&i) = done.first() {
+            break i;
+        }
+        assert!(start.elapsed().as_secs() < 120, "no point finished");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !out.join("manifest.json").exists(),
+        "a killed run has no manifest"
+    );
+    let whole: Vec<usize> = (0..6)
+        .filter(|i| out.join(format!("summary-{i:02}.json")).exists())
+        .collect();
+    assert!(whole.contains(&first) && whole.len() < 6, "{whole:?}");
+    let kept: Vec<(PathBuf, std::fs::Metadata, Vec<u8>)> = whole
+        .iter()
+        .flat_map(|i| {
+            [
+                format!("summary-{i:02}.json"),
+                format!("fields-{i:02}.vtu"),
+                format!("walls-{i:02}.vtu"),
+            ]
+        })
+        .map(|f| {
+            let p = out.join(f);
+            let m = std::fs::metadata(&p).unwrap();
+            let b = std::fs::read(&p).unwrap();
+            (p, m, b)
+        })
+        .collect();
+    // A plain re-run is refused (the folder holds an unfinished run)...
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
+    // ...and --resume keeps the whole points, byte for byte and file for file.
+    let o = run(&["sweep", s(&case), "--quiet", "--resume", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!(
+            "resume: {} of 6 point(s) kept from the earlier run, {} to solve",
+            whole.len(),
+            6 - whole.len()
+        )),
+        "{e}"
+    );
+    use std::os::unix::fs::MetadataExt;
+    for (p, m, b) in &kept {
+        let now = std::fs::metadata(p).unwrap();
+        assert_eq!(
+            (now.ino(), now.mtime_nsec()),
+            (m.ino(), m.mtime_nsec()),
+            "{}",
+            p.display()
+        );
+        assert_eq!(&std::fs::read(p).unwrap(), b);
+    }
+    assert_complete_set(&out, &case);
+    // The resumed table is the clean sweep's, to the last digit.
+    let clean = dir.join("clean");
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&clean)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("damping.csv")).unwrap(),
+        std::fs::read_to_string(clean.join("damping.csv")).unwrap()
+    );
+    // A changed case (another mesh) keeps nothing.
+    let finer = write_case(&dir, "case.toml", &sweep_case(6, 6, 24));
+    let o = run(&["sweep", s(&finer), "--quiet", "--resume", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("resume: 0 of 6 point(s) kept"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_second_writer_is_locked_out() {
+    let dir = common::scratch("sets", "lock");
+    // Big enough that the first sweep still runs when the second starts (several seconds).
+    let case = write_case(&dir, "case.toml", &sweep_case(1, 6, 40));
+    let out = dir.join("out");
+    let mut first = Command::new(BIN)
+        .args(["sweep", s(&case), "--quiet", "--out", s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for(&out.join(".portdamp-journal"));
+    let second = run(&["sweep", s(&case), "--quiet", "--force", "--out", s(&out)]);
+    let still_running = first.try_wait().unwrap().is_none();
+    let status = first.wait().unwrap();
+    assert!(status.success());
+    assert!(
+        still_running,
+        "the first sweep ended before the second started: make it bigger"
+    );
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(stderr(&second).contains("another portdamp run is writing"));
+    assert_complete_set(&out, &case);
+    // The lock is the kernel's: held by another open file, it refuses as a running writer does.
+    let held = std::fs::File::open(out.join(".portdamp.lock")).unwrap();
+    held.try_lock().unwrap();
+    let o = run(&["sweep", s(&case), "--quiet", "--force", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("another portdamp run is writing"));
+    drop(held);
+    assert_complete_set(&out, &case);
+}
+
+#[test]
+fn a_full_disk_leaves_no_manifest_and_no_temporary_files() {
+    let dir = common::scratch("sets", "full");
+    let case = write_case(&dir, "case.toml", &sweep_case(2, 3, 8));
+    let out = dir.join("out");
+    // RLIMIT_FSIZE of 64 KiB with SIGXFSZ ignored: writes past it fail with EFBIG, as on a full
+    // disk; the point fields (about 200 kB) cannot be written.
+    let o = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "trap '' XFSZ; ulimit -f 64; exec {BIN} sweep {} --quiet --out {}",
+            s(&case),
+            s(&out)
+        ))
+        .output()
+        .unwrap();
+    assert!(!o.status.success(), "a sweep that cannot write must fail");
+    assert!(stderr(&o).contains("writing"), "{}", stderr(&o));
+    assert!(!out.join("manifest.json").exists());
+    let temporaries: Vec<String> = all_files(&out)
+        .into_iter()
+        .filter(|f| f.contains(".tmp-"))
+        .collect();
+    assert!(temporaries.is_empty(), "{temporaries:?}");
+    // A reader refuses what it left.
+    if out.join("damping.csv").exists() {
+        let model = format!("{}/cases/fig-c3.toml", env!("CARGO_MANIFEST_DIR"));
+        let o = run(&["frf", &model, "--damping", s(&out.join("damping.csv"))]);
+        assert_eq!(o.status.code(), Some(2));
+    }
+}
+
+#[test]
+fn an_unwritable_out_is_refused_before_any_solve() {
+    let dir = common::scratch("sets", "unwritable");
+    let case = write_case(&dir, "case.toml", &sweep_case(0, 3, 8));
+    let file = dir.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let start = std::time::Instant::now();
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&file.join("out"))]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--out") && stderr(&o).contains("cannot write there"));
+    assert!(start.elapsed().as_secs_f64() < 30.0);
+}
+
+/// A model file of the seed's screen-on-absorber kind without any port: `[model.absorber]` and
+/// `[hydraulic]` left out.
+fn model_without_port(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(format!(
+        "{}/cases/screen-absorber.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let a = text.find("[model.absorber]").unwrap();
+    let b = text.find("[spring]").unwrap();
+    write_case(dir, "model.toml", &format!("{}{}", &text[..a], &text[b..]))
+}
+
+#[test]
+fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
+    let dir = common::scratch("sets", "frf");
+    // A designer port with a cone at either end (b16-03 or the first such).
+    let ports = ports();
+    let i = (0..ports.len())
+        .find(|&i| {
+            matches!(ports[i].inlet, battery::End::Cone { .. })
+                && matches!(ports[i].outlet, battery::End::Cone { .. })
+        })
+        .expect("a port coned at both ends");
+    let text = sweep_case(i, 4, 8);
+    let case = write_case(&dir, "case.toml", &text);
+    let out = dir.join("sweep");
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The equivalent length in closed form from the case file: each cone of mouth radius R and
+    // half angle theta over the bore radius r holds r L_c / R of bore, L_c = (R - r) / tan theta.
+    let t: toml::Table = text.parse().unwrap();
+    let g = t["geometry"].as_table().unwrap();
+    let r = g["port_diameter"].as_float().unwrap() / 2.0;
+    let mut l_eq = g["port_length"].as_float().unwrap();
+    for end in ["inlet", "outlet"] {
+        let c = g[end].as_table().unwrap();
+        let big_r = c["mouth_diameter"].as_float().unwrap() / 2.0;
+        let l_c = (big_r - r)
+            / c["cone_half_angle_deg"]
+                .as_float()
+                .unwrap()
+                .to_radians()
+                .tan();
+        l_eq += r * l_c / big_r - l_c;
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("damping.json")).unwrap()).unwrap();
+    let port = &json["port"]["hydraulic"];
+    let recorded = port["port_length_m"].as_f64().unwrap();
+    assert!(
+        (recorded / l_eq - 1.0).abs() < 1e-9,
+        "{recorded} against {l_eq}"
+    );
+    let big_d = g["reservoir_diameter"].as_float().unwrap();
+    let q = (big_d / (2.0 * r)).powi(2);
+    assert!((json["port"]["area_ratio"].as_f64().unwrap() / q - 1.0).abs() < 1e-12);
+    let m_b = 1000.0 * std::f64::consts::PI * r * r * l_eq;
+    assert!((json["port"]["port_fluid_mass_kg"].as_f64().unwrap() / m_b - 1.0).abs() < 1e-9);
+
+    // frf with a model that has no port takes it from damping.json, and agrees with the same
+    // model given the closed-form [hydraulic] by hand.
+    let bare = model_without_port(&dir);
+    let csv = out.join("damping.csv");
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&csv),
+        "--out",
+        s(&dir.join("a")),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("port from"));
+    let by_hand = std::fs::read_to_string(&bare).unwrap().replace(
+        "[spring]",
+        &format!(
+            "[hydraulic]\nreservoir_diameter_m = {big_d}\nport_diameter_m = {}\nport_length_m = {l_eq}\n\
+             density_kg_m3 = 1000.0\n[spring]",
+            2.0 * r
+        ),
+    );
+    let by_hand = write_case(&dir, "by-hand.toml", &by_hand);
+    let o = run(&[
+        "frf",
+        s(&by_hand),
+        "--damping",
+        s(&csv),
+        "--out",
+        s(&dir.join("b")),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let notch = |d: &str| -> f64 {
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(d).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        v["isolation_frequency_hz"].as_f64().unwrap()
+    };
+    assert!((notch("a") / notch("b") - 1.0).abs() < 1e-9);
+
+    // Readers: a table edited after its run, and a folder whose run did not finish.
+    let edited = dir.join("edited");
+    std::fs::create_dir_all(&edited).unwrap();
+    for f in all_files(&out) {
+        if !f.starts_with('.') {
+            std::fs::copy(out.join(&f), edited.join(&f)).unwrap();
+        }
+    }
+    let mut text = std::fs::read_to_string(edited.join("damping.csv")).unwrap();
+    text = text.replacen("true", "false", 1);
+    std::fs::write(edited.join("damping.csv"), text).unwrap();
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&edited.join("damping.csv")),
+        "--out",
+        s(&dir.join("c")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("changed since its run wrote it"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_file(edited.join("manifest.json")).unwrap();
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&edited.join("damping.csv")),
+        "--out",
+        s(&dir.join("c")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("did not finish"), "{}", stderr(&o));
+    let o = run(&["compare", s(&out), s(&edited), "--out", s(&dir.join("d"))]);
+    assert_eq!(o.status.code(), Some(2));
+    // A bare model without any CFD input names what is missing.
+    let o = run(&["frf", s(&bare), "--out", s(&dir.join("e"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("model.absorber"), "{}", stderr(&o));
+}
