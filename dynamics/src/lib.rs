@@ -27,6 +27,7 @@
 pub mod absorber;
 pub mod assembly;
 pub mod config;
+mod csv_rows;
 pub mod damping;
 pub mod error;
 pub mod frf;

@@ -136,29 +136,27 @@ impl SpringTable {
 
     /// Parse a CSV with header [`SPRING_CSV_HEADER`]; blank lines are ignored.
     pub fn from_csv(text: &str) -> Result<Self, SpringTableError> {
-        let mut lines = text
-            .lines()
-            .map(|l| l.trim().trim_start_matches('\u{feff}'))
-            .filter(|l| !l.is_empty());
-        let header = lines.next().ok_or(SpringTableError::Empty)?;
-        if header != SPRING_CSV_HEADER {
-            return Err(SpringTableError::Header {
-                found: header.to_string(),
-                expected: SPRING_CSV_HEADER,
-            });
-        }
+        use crate::csv_rows::{data_rows, CsvRowsError};
         const COLUMNS: [&str; 3] = ["frequency_hz", "stiffness_n_m", "loss_factor"];
+        let data = data_rows(text, SPRING_CSV_HEADER).map_err(|e| match e {
+            CsvRowsError::Empty => SpringTableError::Empty,
+            CsvRowsError::Header(found) => SpringTableError::Header {
+                found,
+                expected: SPRING_CSV_HEADER,
+            },
+            CsvRowsError::FieldCount { row, found } => SpringTableError::FieldCount {
+                row,
+                found,
+                expected: COLUMNS.len(),
+            },
+            CsvRowsError::Unreadable { row, message } => SpringTableError::Number {
+                row,
+                column: COLUMNS[0],
+                text: message,
+            },
+        })?;
         let mut rows = Vec::new();
-        for (i, line) in lines.enumerate() {
-            let row = i + 1;
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if fields.len() != COLUMNS.len() {
-                return Err(SpringTableError::FieldCount {
-                    row,
-                    found: fields.len(),
-                    expected: COLUMNS.len(),
-                });
-            }
+        for (row, fields) in data {
             let mut v = [0.0; 3];
             for (k, (text, column)) in fields.iter().zip(COLUMNS).enumerate() {
                 v[k] = text.parse().map_err(|_| SpringTableError::Number {

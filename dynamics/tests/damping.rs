@@ -242,3 +242,44 @@ fn amplitudes_outside_the_table_are_flagged() {
     let got = d.equivalent(amp).damping_n_s_m;
     assert!((got - want).abs() < 0.02 * want, "{got} vs {want}");
 }
+
+#[test]
+fn tables_no_port_could_give_are_refused() {
+    // A port only dissipates: F_z has the sign of v. Flipping the force's sign is a sign error
+    // (it would otherwise clamp to zero damping), refused at the first such row.
+    let flipped = csv_of(|v| -quadratic(300.0)(v), &[0.05, 0.1], &[]);
+    assert!(matches!(
+        DampingTable::from_csv(&flipped),
+        Err(DampingTableError::NegativeDamping { row: 1, .. })
+    ));
+    // Velocities of 1e-300 m/s (v|v| underflows to 0 in the force-law fit) and 1e4 m/s.
+    for v in [1e-300, 1e4] {
+        let absurd = csv_of(quadratic(300.0), &[v, 0.1], &[]);
+        assert!(
+            matches!(
+                DampingTable::from_csv(&absurd),
+                Err(DampingTableError::Speed { row: 1, .. })
+            ),
+            "{v}"
+        );
+    }
+    // A table whose rows all come from unconverged solves says so, not "too few rows".
+    let unconverged = csv_of(quadratic(300.0), &[0.05, 0.1], &[false, false]);
+    assert_eq!(
+        DampingTable::from_csv_skipping_unconverged(&unconverged).unwrap_err(),
+        DampingTableError::AllUnconverged { rows: 2 }
+    );
+}
+
+#[test]
+fn blank_lines_spaces_and_a_byte_order_mark_do_not_count() {
+    let plain = csv_of(quadratic(300.0), &[0.05, 0.1], &[]);
+    let spaced = format!(
+        "\u{feff}{}\n\n",
+        plain.replace(',', " , ").replace('\n', "\n\n")
+    );
+    assert_eq!(
+        DampingTable::from_csv(&spaced).unwrap(),
+        DampingTable::from_csv(&plain).unwrap()
+    );
+}

@@ -155,7 +155,7 @@ mod tests {
         // dp_total alternating between +3330 and -839 Pa on alternate iterations (a state seen on
         // a 45-degree exit cone with a pressure outlet): sampled every 10th iteration it looks
         // constant; sampled every iteration its variation is (3330 + 839) / |last|.
-        let value = |it: usize| if it % 2 == 0 { 3330.0 } else { -839.0 };
+        let value = |it: usize| if it.is_multiple_of(2) { 3330.0 } else { -839.0 };
         let mut every_tenth = IntegralMonitor::new(10, 300, 1e-3);
         let mut every = IntegralMonitor::new(1, 300, 1e-3);
         for it in 1..=2000 {

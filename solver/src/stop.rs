@@ -287,7 +287,7 @@ mod tests {
     #[test]
     fn a_watch_calls_a_flip_flop_on_a_residual_plateau_a_limit_cycle() {
         let c = StopCriterion::steady(&SolverSettings::default());
-        let flip = |i: usize| 1000.0 + if i % 2 == 0 { 1.0 } else { -1.0 };
+        let flip = |i: usize| 1000.0 + if i.is_multiple_of(2) { 1.0 } else { -1.0 };
         // Residuals that stop falling at iteration 50 while dp_total flips: a limit cycle once
         // the cycle window has passed with no halving (the last one is at iteration 50).
         let mut w = Watch::new(c, 1);

@@ -314,35 +314,9 @@ fn push_data_array(
     let mut raw = Vec::with_capacity(4 + payload.len());
     raw.extend_from_slice(&n_bytes.to_le_bytes());
     raw.extend_from_slice(payload);
-    push_base64(xml, &raw);
+    base64::encode_config_buf(&raw, base64::STANDARD, xml);
     xml.push_str("</DataArray>\n");
     Ok(())
-}
-
-/// Standard (RFC 4648) base64 with `=` padding, appended to `out`.
-fn push_base64(out: &mut String, bytes: &[u8]) {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    out.reserve(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            chunk.get(1).copied().unwrap_or(0),
-            chunk.get(2).copied().unwrap_or(0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        out.push(ALPHABET[(n >> 18) as usize & 63] as char);
-        out.push(ALPHABET[(n >> 12) as usize & 63] as char);
-        out.push(if chunk.len() > 1 {
-            ALPHABET[(n >> 6) as usize & 63] as char
-        } else {
-            '='
-        });
-        out.push(if chunk.len() > 2 {
-            ALPHABET[n as usize & 63] as char
-        } else {
-            '='
-        });
-    }
 }
 
 #[cfg(test)]
@@ -456,26 +430,6 @@ mod tests {
                 other => panic!("unexpected attribute {other:?}"),
             })
             .collect()
-    }
-
-    #[test]
-    fn base64_matches_rfc4648_vectors() {
-        for (input, expected) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
-        ] {
-            let mut s = String::new();
-            push_base64(&mut s, input.as_bytes());
-            assert_eq!(s, expected, "base64({input:?})");
-        }
-        let mut s = String::new();
-        push_base64(&mut s, &[0xfb, 0xff, 0xfe]);
-        assert_eq!(s, "+//+");
     }
 
     #[test]
@@ -756,8 +710,7 @@ mod tests {
         assert_eq!(dir_entries(&dir), vec!["wall_0001.vtu".to_string()]);
     }
 
-    // ---- minimal XML reader for checking the .pvd (no XML crate in the dependency tree we may use) ----
-
+    /// An element of a parsed XML document (element-only: the .pvd holds no text).
     #[derive(Debug)]
     struct Element {
         name: String,
@@ -774,79 +727,51 @@ mod tests {
         }
     }
 
-    fn unescape(s: &str) -> String {
-        s.replace("&lt;", "<")
-            .replace("&gt;", ">")
-            .replace("&quot;", "\"")
-            .replace("&apos;", "'")
-            .replace("&amp;", "&")
-    }
-
-    /// Parses a well-formed element-only XML document; panics on malformed input.
+    /// Parses a document with quick-xml into its element tree; panics on malformed XML.
     fn parse_xml(doc: &str) -> Element {
-        let mut s = doc.trim_start();
-        if s.starts_with("<?") {
-            s = &s[s.find("?>").expect("unterminated declaration") + 2..];
-        }
-        let mut stack: Vec<Element> = Vec::new();
-        let mut root = None;
+        use quick_xml::events::{BytesStart, Event};
+        let mut reader = quick_xml::Reader::from_str(doc);
+        reader.trim_text(true).check_end_names(true);
+        let element = |e: &BytesStart, reader: &quick_xml::Reader<&[u8]>| Element {
+            name: String::from_utf8(e.name().to_vec()).unwrap(),
+            attrs: e
+                .attributes()
+                .with_checks(true)
+                .map(|a| {
+                    let a = a.expect("well-formed attribute");
+                    (
+                        String::from_utf8(a.key.to_vec()).unwrap(),
+                        a.unescape_and_decode_value(reader).expect("valid escapes"),
+                    )
+                })
+                .collect(),
+            children: Vec::new(),
+        };
+        let (mut stack, mut root): (Vec<Element>, Option<Element>) = (Vec::new(), None);
+        let mut buf = Vec::new();
         loop {
-            s = s.trim_start();
-            if s.is_empty() {
-                break;
-            }
-            assert!(s.starts_with('<'), "text content not expected: {s:.40}");
-            let end = s.find('>').expect("unterminated tag");
-            let tag = &s[1..end];
-            s = &s[end + 1..];
-            if let Some(name) = tag.strip_prefix('/') {
-                let el = stack.pop().expect("unbalanced close tag");
-                assert_eq!(el.name, name.trim(), "mismatched close tag");
-                match stack.last_mut() {
-                    Some(parent) => parent.children.push(el),
-                    None => root = Some(el),
+            let event = reader.read_event(&mut buf).expect("well-formed XML");
+            let done = match event {
+                Event::Start(e) => {
+                    stack.push(element(&e, &reader));
+                    None
                 }
-                continue;
-            }
-            let self_closing = tag.ends_with('/');
-            let tag = tag.trim_end_matches('/');
-            let (name, mut rest) = tag.split_at(tag.find(char::is_whitespace).unwrap_or(tag.len()));
-            let mut attrs = Vec::new();
-            loop {
-                rest = rest.trim_start();
-                if rest.is_empty() {
-                    break;
+                Event::Empty(e) => Some(element(&e, &reader)),
+                Event::End(_) => Some(stack.pop().expect("balanced tags")),
+                Event::Text(t) => {
+                    assert!(t.is_empty(), "text content not expected");
+                    None
                 }
-                let eq = rest.find('=').expect("attribute without '='");
-                let key = rest[..eq].trim().to_string();
-                let after = rest[eq + 1..].trim_start();
-                assert!(after.starts_with('"'), "unquoted attribute {key}");
-                let close = after[1..].find('"').expect("unterminated attribute") + 1;
-                let raw = &after[1..close];
-                assert!(
-                    !raw.contains('<') && !raw.contains('"'),
-                    "unescaped attribute {key}"
-                );
-                assert!(
-                    !attrs.iter().any(|(k, _): &(String, String)| *k == key),
-                    "dup attr {key}"
-                );
-                attrs.push((key, unescape(raw)));
-                rest = &after[close + 1..];
-            }
-            let el = Element {
-                name: name.to_string(),
-                attrs,
-                children: Vec::new(),
+                Event::Eof => break,
+                _ => None,
             };
-            if self_closing {
+            if let Some(el) = done {
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None => root = Some(el),
                 }
-            } else {
-                stack.push(el);
             }
+            buf.clear();
         }
         assert!(stack.is_empty(), "unclosed elements");
         root.expect("no root element")

@@ -159,19 +159,14 @@ fn measured(
     orientation: Orientation,
     re_throat: f64,
 ) -> BTreeMap<String, Vec<(f64, f64)>> {
-    // Five plain columns (orientation, Re, dataset, z, value): a split is the whole parser.
+    // Columns orientation, re_throat, dataset, z_m and the value, by position (the value's name
+    // differs between the files). The files ship with the binary: a bad row is a bug, so panic.
+    type Row = (String, f64, String, f64, f64);
     let mut out: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
-    for line in csv.lines().skip(1) {
-        let f: Vec<&str> = line.trim().split(',').collect();
-        let (Some(re), Some(z), Some(v)) = (
-            f.get(1).and_then(|s| s.parse::<f64>().ok()),
-            f.get(3).and_then(|s| s.parse::<f64>().ok()),
-            f.get(4).and_then(|s| s.parse::<f64>().ok()),
-        ) else {
-            continue;
-        };
-        if f[0] == orientation.code() && re == re_throat {
-            out.entry(f[2].to_string()).or_default().push((z, v));
+    for row in csv::Reader::from_reader(csv.as_bytes()).deserialize::<Row>() {
+        let (code, re, dataset, z, v) = row.expect("a well-formed row of the shipped FDA data");
+        if code == orientation.code() && re == re_throat {
+            out.entry(dataset).or_default().push((z, v));
         }
     }
     for series in out.values_mut() {

@@ -244,32 +244,33 @@ fn branch(sorted: &[DampingRow], sign: f64) -> Branch {
 }
 
 fn parse_rows(text: &str) -> Result<Vec<DampingRow>, DampingTableError> {
-    let mut lines = text
-        .lines()
-        .map(|l| l.trim().trim_start_matches('\u{feff}'))
-        .filter(|l| !l.is_empty());
-    let header = lines.next().unwrap_or("");
-    if header != DAMPING_CSV_HEADER {
-        return Err(DampingTableError::Header {
-            found: header.to_string(),
+    use crate::csv_rows::{data_rows, CsvRowsError};
+    let rows = data_rows(text, DAMPING_CSV_HEADER).map_err(|e| match e {
+        CsvRowsError::Empty => DampingTableError::Header {
+            found: String::new(),
             expected: DAMPING_CSV_HEADER,
-        });
-    }
-    lines
-        .enumerate()
-        .map(|(i, line)| parse_row(i + 1, line))
+        },
+        CsvRowsError::Header(found) => DampingTableError::Header {
+            found,
+            expected: DAMPING_CSV_HEADER,
+        },
+        CsvRowsError::FieldCount { row, found } => DampingTableError::FieldCount {
+            row,
+            found,
+            expected: COLUMNS.len(),
+        },
+        CsvRowsError::Unreadable { row, message } => DampingTableError::Parse {
+            row,
+            column: COLUMNS[0],
+            text: message,
+        },
+    })?;
+    rows.iter()
+        .map(|(row, fields)| parse_row(*row, fields))
         .collect()
 }
 
-fn parse_row(row: usize, line: &str) -> Result<DampingRow, DampingTableError> {
-    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-    if fields.len() != COLUMNS.len() {
-        return Err(DampingTableError::FieldCount {
-            row,
-            found: fields.len(),
-            expected: COLUMNS.len(),
-        });
-    }
+fn parse_row(row: usize, fields: &[String]) -> Result<DampingRow, DampingTableError> {
     let bad = |k: usize| DampingTableError::Parse {
         row,
         column: COLUMNS[k],

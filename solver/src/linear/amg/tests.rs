@@ -284,7 +284,7 @@ fn the_sweep_order_groups_each_block_by_colour() {
         for (k, rows) in s.order.chunks(block_rows).enumerate() {
             let mut sorted = rows.to_vec();
             sorted.sort_unstable();
-            let own: Vec<u32> = (k * block_rows..(k * block_rows + rows.len()) as usize)
+            let own: Vec<u32> = (k * block_rows..k * block_rows + rows.len())
                 .map(|i| i as u32)
                 .collect();
             assert_eq!(sorted, own, "block {k}");

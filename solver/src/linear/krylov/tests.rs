@@ -351,16 +351,17 @@ fn the_one_pass_set_up_is_the_three_plain_passes_to_the_last_bit() {
         .collect();
     let (mut upper32, mut lower32, mut off_sum) =
         (vec![0.0f32; ni], vec![0.0f32; ni], vec![9.0; n]);
-    let mut outputs: [(Vec<f32>, Vec<f32>, Vec<f64>, Vec<f32>, Vec<f32>); 2] =
-        std::array::from_fn(|_| {
-            (
-                vec![0.0; n],
-                vec![0.0; n],
-                vec![0.0; n],
-                vec![0.0; n],
-                vec![0.0; n],
-            )
-        });
+    // Per system: the five arrays the fused set-up writes.
+    type Outputs = (Vec<f32>, Vec<f32>, Vec<f64>, Vec<f32>, Vec<f32>);
+    let mut outputs: [Outputs; 2] = std::array::from_fn(|_| {
+        (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        )
+    });
     let mut k = 0;
     let lanes = outputs.each_mut().map(|(diag32, r_diag, a_x, r, r0)| {
         k += 1;
