@@ -12,7 +12,11 @@ use thiserror::Error;
 
 /// A case-file value that cannot be used. Exit code 2.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{key} = {}: {allowed}", shortened(value))]
+#[error(
+    "{key} = {}: {}",
+    shortened(value),
+    dynamics::error::compact_numbers(allowed)
+)]
 pub struct CaseError {
     /// Dotted key, e.g. `flow.velocity`.
     pub key: String,
@@ -31,6 +35,7 @@ const MAX_QUOTED_CHARS: usize = 80;
 /// `value` as a message quotes it: whole when short, else its start and its length, so a
 /// 10 MB value does not flood the terminal.
 fn shortened(value: &str) -> String {
+    let value = &dynamics::error::compact_numbers(value);
     let n = value.chars().count();
     if n <= MAX_QUOTED_CHARS {
         return value.to_string();
@@ -82,9 +87,10 @@ pub(crate) fn toml_error(file_key: &str, text: &str, e: &toml::de::Error) -> Cas
         let line_no = text[..at].matches('\n').count() + 1;
         let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
         let column = text[line_start..at].chars().count() + 1;
+        let line = text[line_start..].lines().next().unwrap_or("").trim();
         return bad(
             file_key,
-            "(not valid TOML)",
+            format!("line {line_no}: {line}"),
             &format!("{message} (line {line_no}, column {column})"),
         );
     }

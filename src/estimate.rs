@@ -5,15 +5,15 @@ use crate::case::Case;
 use geometry::Mesh;
 
 /// Wall time of one SIMPLE iteration on the 9 756-cell seed mesh, s (BENCHMARKS.md section 3,
-/// k-epsilon, fastest run of machine 1).
-const SECONDS_PER_ITERATION_AT_REFERENCE: f64 = 4.43e-3;
+/// k-epsilon, machine 2's default repeats).
+const SECONDS_PER_ITERATION_AT_REFERENCE: f64 = 4.58e-3;
 /// Cells of that reference mesh.
 const REFERENCE_CELLS: f64 = 9756.0;
-/// Growth of the time per iteration with the cell count (section 3: cells^1.04-1.23 over the
-/// machines and runs; the steeper end, so the estimate does not flatter a large mesh).
+/// Growth of the time per iteration with the cell count (section 3: cells^1.04-1.23 over the two
+/// machines; the steeper end, so the estimate does not flatter a large mesh).
 const TIME_EXPONENT: f64 = 1.23;
-/// Peak resident memory per cell, bytes (section 3: 1 358-1 828 bytes per cell measured).
-const BYTES_PER_CELL: f64 = 1828.0;
+/// Peak resident memory per cell, bytes (section 3: 1 364-1 829 bytes per cell measured).
+const BYTES_PER_CELL: f64 = 1829.0;
 /// A solve whose upper time estimate exceeds this many seconds is announced.
 const LONG_SOLVE_S: f64 = 60.0;
 

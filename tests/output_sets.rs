@@ -495,3 +495,54 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("model.absorber"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_walkthrough_ports_figures_in_the_readme_are_its_closed_form() {
+    // cases/walkthrough-port.toml: a 20-degree entry cone to a 50 mm mouth on a 25 mm bore,
+    // 280 mm long, square-edged exit, D 160 mm, water. L_eq = L - L_c + r L_c / R.
+    let text = std::fs::read_to_string(format!(
+        "{}/cases/walkthrough-port.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let case = portdamp::case::Case::from_toml(&text).unwrap();
+    let (r, big_r, l) = (0.0125, 0.025, 0.280);
+    let l_c = (big_r - r) / 20f64.to_radians().tan();
+    let l_eq = l - l_c + r * l_c / big_r;
+    let port = case.hydraulic_port().unwrap();
+    assert!((port.port_length_m / l_eq - 1.0).abs() < 1e-12);
+    let q = (0.160f64 / 0.025).powi(2);
+    let m_b = 1000.0 * std::f64::consts::PI * r * r * l_eq;
+    let readme =
+        std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    for figure in [
+        format!("{l_eq:.6} m"),
+        format!("{q:.4}"),
+        format!("{m_b:.5} kg"),
+    ] {
+        assert!(readme.contains(&figure), "README lacks {figure}");
+    }
+}
+
+#[test]
+fn frf_and_mesh_folders_are_sets_too() {
+    let dir = common::scratch("sets", "frf-mesh");
+    let model = format!("{}/cases/fig-c3.toml", env!("CARGO_MANIFEST_DIR"));
+    let out = dir.join("frf");
+    let o = run(&["frf", &model, "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&out, Path::new(&model));
+    let o = run(&["frf", &model, "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = run(&["frf", &model, "--force", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&out, Path::new(&model));
+    // A mesh folder, and its refusal of a second run.
+    let case = write_case(&dir, "case.toml", &sweep_case(4, 2, 8));
+    let mesh = dir.join("mesh");
+    let o = run(&["mesh", s(&case), "--out", s(&mesh)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&mesh, &case);
+    let o = run(&["mesh", s(&case), "--out", s(&mesh)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

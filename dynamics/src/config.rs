@@ -83,6 +83,15 @@ pub struct FrequencyConfig {
     pub force_amplitude_n: f64,
 }
 
+/// Largest magnitude of any model input, SI units: far beyond any absorber (a 10^12 kg mass, a
+/// 10^12 N/m spring), and small enough that products of a few inputs stay finite in f64.
+pub const MAX_INPUT_MAGNITUDE: f64 = 1e12;
+/// Largest lever ratio `R/r`: an area ratio `(D/d)^2` of a 100:1 diameter ratio. Beyond it the
+/// lever's `m_B (R/r)^2` swamps the other masses and the responses underflow.
+pub const MAX_LEVER_RATIO: f64 = 1e4;
+/// Smallest value of a strictly positive input (masses, stiffnesses), for the same reason.
+pub const MIN_POSITIVE_INPUT: f64 = 1e-12;
+
 impl ModelFile {
     /// Check every key; the first violation is returned as [`DynamicsError::OutOfRange`].
     pub fn validate(&self) -> Result<(), DynamicsError> {
@@ -109,14 +118,20 @@ impl ModelFile {
                 ));
             }
             for (i, &v) in values.iter().enumerate() {
-                let ok = v.is_finite() && if strictly_positive { v > 0.0 } else { v >= 0.0 };
+                let ok = v.is_finite()
+                    && v <= MAX_INPUT_MAGNITUDE
+                    && if strictly_positive {
+                        v >= MIN_POSITIVE_INPUT
+                    } else {
+                        v >= 0.0
+                    };
                 if !ok {
                     let allowed = if strictly_positive {
-                        "must be > 0"
+                        format!("must be in [{MIN_POSITIVE_INPUT:e}, {MAX_INPUT_MAGNITUDE:e}]")
                     } else {
-                        "must be >= 0"
+                        format!("must be in [0, {MAX_INPUT_MAGNITUDE:e}]")
                     };
-                    return Err(DynamicsError::range(&format!("{key}[{i}]"), v, allowed));
+                    return Err(DynamicsError::range(&format!("{key}[{i}]"), v, &allowed));
                 }
             }
         }
@@ -134,7 +149,12 @@ impl ModelFile {
                 a.inertia_kg_m2 >= 0.0,
                 "must be >= 0",
             ),
-            ("model.absorber.ratio", a.ratio, true, "must be finite"),
+            (
+                "model.absorber.ratio",
+                a.ratio,
+                a.ratio.abs() <= MAX_LEVER_RATIO,
+                "must be finite, of magnitude at most 1e4",
+            ),
             ("model.absorber.r_m", a.r_m, a.r_m > 0.0, "must be > 0"),
             (
                 "frequency.force_amplitude_n",
@@ -146,6 +166,10 @@ impl ModelFile {
         for (key, value, ok, allowed) in checks {
             if !(value.is_finite() && ok) {
                 return Err(DynamicsError::range(key, value, allowed));
+            }
+            if value.abs() > MAX_INPUT_MAGNITUDE {
+                let allowed = format!("must be at most {MAX_INPUT_MAGNITUDE:e} in magnitude");
+                return Err(DynamicsError::range(key, value, &allowed));
             }
         }
         self.grid().validate()

@@ -129,8 +129,8 @@ impl DynamicsError {
     pub fn range(key: &str, value: impl ToString, allowed: &str) -> Self {
         DynamicsError::OutOfRange {
             key: key.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
+            value: compact_numbers(&value.to_string()),
+            allowed: compact_numbers(allowed),
         }
     }
 }
@@ -326,4 +326,26 @@ pub enum DampingTableError {
         /// The damping.
         damping_n_s_m: f64,
     },
+}
+
+/// `text` with every number of more than 24 characters (longer than any 64-bit integer and any
+/// shortest f64) written as `{:e}`: an f64 prints all its digits (8.3e187 as 188 of them).
+pub fn compact_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let tail = &rest[start..];
+        let end = tail
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(tail.len());
+        let number = &tail[..end];
+        match number.parse::<f64>() {
+            Ok(v) if number.len() > 24 => out.push_str(&format!("{v:e}")),
+            _ => out.push_str(number),
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out
 }

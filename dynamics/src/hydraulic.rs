@@ -26,6 +26,11 @@ use std::f64::consts::PI;
 use crate::error::DynamicsError;
 use crate::lever::Lever;
 
+/// Port and reservoir dimensions from a micrometre to 100 m: any absorber, with room.
+pub const LENGTH_RANGE_M: [f64; 2] = [1e-6, 100.0];
+/// Fluid densities from a gas at 1 kg/m^3 to beyond mercury (13.5e3 kg/m^3).
+pub const DENSITY_RANGE_KG_M3: [f64; 2] = [1.0, 1e5];
+
 /// Geometry and fluid of a hydraulic tuning port.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -43,17 +48,25 @@ pub struct HydraulicPort {
 impl HydraulicPort {
     /// Check `0 < d < D`, `L > 0`, `rho > 0`, all finite.
     pub fn validate(&self) -> Result<(), DynamicsError> {
-        let positive = |key: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        let within = |key: &str, v: f64, [lo, hi]: [f64; 2]| {
+            if v.is_finite() && (lo..=hi).contains(&v) {
                 Ok(())
             } else {
-                Err(DynamicsError::range(key, v, "must be finite and > 0"))
+                Err(DynamicsError::range(
+                    key,
+                    v,
+                    &format!("must be in [{lo}, {hi}]"),
+                ))
             }
         };
-        positive("port_diameter_m", self.port_diameter_m)?;
-        positive("reservoir_diameter_m", self.reservoir_diameter_m)?;
-        positive("port_length_m", self.port_length_m)?;
-        positive("density_kg_m3", self.density_kg_m3)?;
+        within("port_diameter_m", self.port_diameter_m, LENGTH_RANGE_M)?;
+        within(
+            "reservoir_diameter_m",
+            self.reservoir_diameter_m,
+            LENGTH_RANGE_M,
+        )?;
+        within("port_length_m", self.port_length_m, LENGTH_RANGE_M)?;
+        within("density_kg_m3", self.density_kg_m3, DENSITY_RANGE_KG_M3)?;
         if self.reservoir_diameter_m <= self.port_diameter_m {
             let allowed = format!("must be > port_diameter_m = {}", self.port_diameter_m);
             return Err(DynamicsError::range(

@@ -54,7 +54,12 @@ fn error_of(edit: impl FnOnce(&mut ModelFile)) -> String {
 fn validation_names_key_value_and_range() {
     assert_eq!(
         error_of(|f| f.model.masses_kg[1] = -1.0),
-        "model.masses_kg[1] = -1: must be > 0"
+        "model.masses_kg[1] = -1: must be in [1e-12, 1e12]"
+    );
+    // A value far beyond any absorber is refused before its square overflows in the model.
+    assert_eq!(
+        error_of(|f| f.model.stiffness_n_m[0] = 8.3e187),
+        "model.stiffness_n_m[0] = 8.3e187: must be in [1e-12, 1e12]"
     );
     assert_eq!(
         error_of(|f| f.model.dof = 4),
@@ -66,7 +71,7 @@ fn validation_names_key_value_and_range() {
     );
     assert_eq!(
         error_of(|f| f.model.damping_n_s_m[0] = -0.5),
-        "model.damping_n_s_m[0] = -0.5: must be >= 0"
+        "model.damping_n_s_m[0] = -0.5: must be in [0, 1e12]"
     );
     assert_eq!(
         error_of(|f| f.model.absorber.r_m = 0.0),
@@ -74,7 +79,7 @@ fn validation_names_key_value_and_range() {
     );
     assert_eq!(
         error_of(|f| f.frequency.stop_hz = 0.001),
-        "frequency.stop_hz = 0.001: must be finite and > frequency.start_hz = 0.01"
+        "frequency.stop_hz = 0.001: must be finite, > frequency.start_hz = 0.01 and at most 1e6"
     );
     assert_eq!(
         error_of(|f| f.frequency.points = 1),

@@ -77,6 +77,6 @@ fn bad_geometry_names_the_key() {
     let err = p.lever().unwrap_err();
     assert_eq!(
         err.to_string(),
-        "density_kg_m3 = -1: must be finite and > 0"
+        "density_kg_m3 = -1: must be in [1, 100000]"
     );
 }

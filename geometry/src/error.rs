@@ -29,9 +29,15 @@ pub enum GeometryError {
 impl GeometryError {
     /// Shorthand for [`GeometryError::OutOfRange`].
     pub fn range(key: &str, value: impl ToString, allowed: &str) -> Self {
+        let value = value.to_string();
+        // An f64 prints every digit (1e200 as 201 of them): a long number is shown as {:e}.
+        let value = match value.parse::<f64>() {
+            Ok(v) if value.len() > 24 => format!("{v:e}"),
+            _ => value,
+        };
         GeometryError::OutOfRange {
             key: key.to_string(),
-            value: value.to_string(),
+            value,
             allowed: allowed.to_string(),
         }
     }

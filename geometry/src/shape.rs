@@ -34,14 +34,19 @@ pub struct Outline {
     pub port_z: Option<[f64; 2]>,
 }
 
+/// Lengths of an outline, m: from a micrometre (a shorter gap cannot be meshed against
+/// coordinates of metres at f64 resolution) to a kilometre (no absorber comes near).
+pub const LENGTH_RANGE_M: [f64; 2] = [1e-6, 1e3];
+
 fn positive(key: &str, value: f64) -> Result<f64, GeometryError> {
-    if value.is_finite() && value > 0.0 {
+    let [lo, hi] = LENGTH_RANGE_M;
+    if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
         Err(GeometryError::range(
             key,
             value,
-            "must be a finite length > 0 m",
+            &format!("must be a length in [{lo:e}, {hi:e}] m"),
         ))
     }
 }

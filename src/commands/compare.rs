@@ -61,6 +61,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<(
         sweeps
             .iter()
             .map(|(n, rows)| Series {
+                line_only: false,
                 label: n.clone(),
                 points: rows.iter().map(|r| (r[0], r[i])).collect(),
                 unconverged: rows.iter().map(|r| r[4] == 0.0).collect(),

@@ -5,7 +5,7 @@
 use crate::case::CaseError;
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
-use crate::output::plots::{log_plot, Series};
+use crate::output::plots::{log_plot, log_plot_marked, Marks, Series};
 use crate::output::run_set::{self, Existing, RunSet};
 use dynamics::{
     frf_sweep, AbsorberSystem, AmplitudeDamper, DampingMethod, DampingTable, FrfSweep,
@@ -221,6 +221,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
     let curves = |pick: &dyn Fn(&FrfSweep) -> &[f64]| -> Vec<Series> {
         runs.iter()
             .map(|(label, s)| Series {
+                line_only: false,
                 unconverged: Vec::new(),
                 label: label.clone(),
                 points: s
@@ -254,6 +255,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
             let series: Vec<Series> = runs
                 .iter()
                 .map(|(label, s)| Series {
+                    line_only: false,
                     unconverged: Vec::new(),
                     label: label.clone(),
                     points: (0..s.frequency_hz.len())
@@ -276,12 +278,26 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
         }
     }
     let series = curves(&|s: &FrfSweep| s.force_transmissibility.magnitude.as_slice());
-    log_plot(
+    // Each run's isolation frequency as a line and its notch ringed.
+    let mut marks = Marks::default();
+    for (label, s) in runs {
+        if let Some(fa) = s.isolation_frequency_hz {
+            marks.lines.push((fa, format!("f_a {fa:.2} Hz ({label})")));
+        }
+        if let Some(n) = &s.notch {
+            marks.points.push((
+                (n.frequency_hz, n.force_transmissibility),
+                format!("notch {:.2} Hz ({label})", n.frequency_hz),
+            ));
+        }
+    }
+    log_plot_marked(
         &out.join("force-transmissibility.svg"),
         "force into the foundation |F_o / F_0|",
         x,
         "|F_o / F_0|",
         &series,
+        &marks,
     )
 }
 

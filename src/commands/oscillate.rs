@@ -311,6 +311,7 @@ fn write_point(
     let mut lp: Vec<(f64, f64)> = last.iter().map(|x| (x.velocity_m_s, x.force_z_n)).collect();
     lp.push(lp[0]);
     let mut series = vec![Series {
+        line_only: false,
         label: format!(
             "CFD, last cycle ({} Hz, X = {:.3e} m)",
             s.frequency_hz, s.amplitude_m
@@ -327,6 +328,7 @@ fn write_point(
             .collect();
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
         series.push(Series {
+            line_only: false,
             label: "steady table F(U)".to_string(),
             points: rows,
             unconverged: Vec::new(),
@@ -345,6 +347,7 @@ fn write_point(
         "time [s]",
         "port force F_z [N]",
         &[Series {
+            line_only: false,
             label: "F_z".to_string(),
             points: r.records.iter().map(|x| (x.time_s, x.force_z_n)).collect(),
             unconverged: Vec::new(),
@@ -522,6 +525,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
             amplitudes
                 .iter()
                 .map(|&x| Series {
+                    line_only: false,
                     label: format!("{tag} X = {x:.3e} m"),
                     points: results
                         .iter()

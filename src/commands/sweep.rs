@@ -5,7 +5,7 @@
 use crate::case::{Case, CaseError};
 use crate::commands::solve::{read_case_text, yplus_advice};
 use crate::commands::verify;
-use crate::output::plots::{line_plot, Series};
+use crate::output::plots::{line_plot, loglog_plot, Series};
 use crate::output::run_set::{Existing, RunSet};
 use crate::output::{table, vtu, write_fields, write_json};
 use crate::pipeline::{self, Solved, Summary};
@@ -250,16 +250,45 @@ pub fn write_sweep(
     vtu::write_pvd(&out.join("sweep.pvd"), &entries)?;
     table::write_csv(&out.join("damping.csv"), &summaries)?;
     write_json(&out.join("damping.json"), &json)?;
-    plot_sweep(out, &case.name, &summaries)?;
+    let fit = (json.fit_rows > 0).then_some((json.c_lin_n_s_m, json.c_quad_n_s2_m2));
+    plot_sweep(out, &case.name, &summaries, fit)?;
     Ok(json)
 }
 
-/// The seed-style plots of one sweep: pressure drops, force and damping against velocity.
-pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
+/// The seed-style plots of one sweep: pressure drops, force and damping against velocity (with
+/// the force-law fit `(c_lin, c_quad)` drawn when there is one), and the same on log-log axes
+/// against |x'|, each direction its own line, so the low speeds are not squashed.
+pub fn plot_sweep(
+    out: &Path,
+    name: &str,
+    s: &[Summary],
+    fit: Option<(f64, f64)>,
+) -> anyhow::Result<()> {
     let series = |label: &str, f: &dyn Fn(&Summary) -> f64| Series {
+        line_only: false,
         label: label.to_string(),
         points: s.iter().map(|p| (p.velocity_m_s, f(p))).collect(),
         unconverged: s.iter().map(|p| !p.converged).collect(),
+    };
+    // The fit on 100 velocities over the swept range.
+    let fitted = |label: &str, f: &dyn Fn(f64, f64, f64) -> f64| -> Option<Series> {
+        let (c_lin, c_quad) = fit?;
+        let (lo, hi) = s
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.velocity_m_s), hi.max(p.velocity_m_s))
+            });
+        let points: Vec<(f64, f64)> = (0..=100)
+            .map(|k| lo + (hi - lo) * k as f64 / 100.0)
+            .filter(|v| *v != 0.0)
+            .map(|v| (v, f(v, c_lin, c_quad)))
+            .collect();
+        Some(Series {
+            line_only: true,
+            label: label.to_string(),
+            unconverged: vec![false; points.len()],
+            points,
+        })
     };
     let v = "relative velocity x' [m/s]";
     line_plot(
@@ -273,19 +302,63 @@ pub fn plot_sweep(out: &Path, name: &str, s: &[Summary]) -> anyhow::Result<()> {
             series("dp_total", &|p| p.dp_total_pa),
         ],
     )?;
+    let law = |v: f64, a: f64, b: f64| a * v + b * v * v.abs();
+    let mut force = vec![series("F_z", &|p| p.force_z_n)];
+    force.extend(fitted("fit c_lin v + c_quad v|v|", &law));
     line_plot(
         &out.join("force.svg"),
         &format!("{name}: axial port force F_z (cf. E.11)"),
         v,
         "F_z [N]",
-        &[series("F_z", &|p| p.force_z_n)],
+        &force,
     )?;
+    let mut damping = vec![series("c", &|p| p.damping_n_s_m)];
+    damping.extend(fitted("fit c_lin + c_quad |v|", &|v, a, b| {
+        law(v, a, b) / v
+    }));
     line_plot(
         &out.join("damping.svg"),
         &format!("{name}: damping c = F_z / x' (cf. E.12)"),
         v,
         "c [N s/m]",
-        &[series("c", &|p| p.damping_n_s_m)],
+        &damping,
+    )?;
+    // Log-log: |value| against |x'|, forward and reverse apart.
+    let direction = |label: &str, sign: f64, f: &dyn Fn(&Summary) -> f64| Series {
+        line_only: false,
+        label: label.to_string(),
+        points: s
+            .iter()
+            .filter(|p| p.velocity_m_s * sign > 0.0)
+            .map(|p| (p.velocity_m_s.abs(), f(p).abs()))
+            .collect(),
+        unconverged: s
+            .iter()
+            .filter(|p| p.velocity_m_s * sign > 0.0)
+            .map(|p| !p.converged)
+            .collect(),
+    };
+    let both = |what: &str, f: &dyn Fn(&Summary) -> f64| -> Vec<Series> {
+        [("forward", 1.0), ("reverse", -1.0)]
+            .iter()
+            .map(|(d, sign)| direction(&format!("{what} {d}"), *sign, f))
+            .filter(|s| !s.points.is_empty())
+            .collect()
+    };
+    let speed = "|x'| [m/s]";
+    loglog_plot(
+        &out.join("pressure-drop-loglog.svg"),
+        &format!("{name}: |dp_total| against |x'|"),
+        speed,
+        "|dp_total| [Pa]",
+        &both("dp_total", &|p| p.dp_total_pa),
+    )?;
+    loglog_plot(
+        &out.join("damping-loglog.svg"),
+        &format!("{name}: c against |x'|"),
+        speed,
+        "c [N s/m]",
+        &both("c", &|p| p.damping_n_s_m),
     )
 }
 

@@ -16,9 +16,54 @@ pub struct Series {
     /// Per point, true when its solve did not converge (drawn as a large cross); empty when all
     /// did.
     pub unconverged: Vec<bool>,
+    /// A line without markers (a fit drawn through many points).
+    pub line_only: bool,
 }
 
 const COLOURS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+
+/// What a plot marks besides its series: vertical lines (the isolation frequency) and ringed
+/// points (the notch), each with its legend label.
+#[derive(Debug, Clone, Default)]
+pub struct Marks {
+    /// (x, label) of each vertical line.
+    pub lines: Vec<(f64, String)>,
+    /// ((x, y), label) of each ringed point.
+    pub points: Vec<((f64, f64), String)>,
+}
+
+/// The corner of the plot area where the fewest points lie (in the axes' own scaling, `to_unit`
+/// maps a point to [0, 1]^2), so the legend covers as little of the curves as it can.
+fn emptiest_corner(
+    series: &[Series],
+    to_unit: impl Fn((f64, f64)) -> Option<(f64, f64)>,
+) -> SeriesLabelPosition {
+    // The legend box takes about 40 % of the width and 30 % of the height of the plot area.
+    let (w, h) = (0.4, 0.3);
+    let corners = [
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
+        (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
+        (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
+    ];
+    let count = |(x0, x1): (f64, f64), (y0, y1): (f64, f64)| {
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter_map(&to_unit)
+            .filter(|&(x, y)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y))
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|(_, xs, ys)| count(*xs, *ys))
+        .map(|c| c.0)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
+}
 
 /// [x_min, x_max, y_min, y_max] of the points kept by `keep`; an error when there are none or one
 /// is not finite.
@@ -99,7 +144,9 @@ pub fn line_plot(
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
-            chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+            if !s.line_only {
+                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+            }
         }
         let flagged: Vec<(f64, f64)> = series
             .iter()
@@ -117,8 +164,74 @@ pub fn line_plot(
                 .label("NOT converged")
                 .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(3)));
         }
+        let corner = emptiest_corner(series, |(x, y)| {
+            Some(((x - xa) / (xb - xa), (y - ya) / (yb - ya)))
+        });
         chart
             .configure_series_labels()
+            .position(corner)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    })
+}
+
+/// Writes an SVG plot with both axes logarithmic of `series` to `path` (a sweep's |dp| or c
+/// against |x'|, where the low speeds would be squashed on linear axes); points with x <= 0 or
+/// y <= 0 are left out, unconverged ones crossed.
+pub fn loglog_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> anyhow::Result<()> {
+    let positive = |p: &(f64, f64)| p.0 > 0.0 && p.1 > 0.0;
+    let [x0, x1, y0, y1] = bounds(title, series, positive)?;
+    let (xa, xb, ya, yb) = (x0 / 1.5, x1 * 1.5, y0 / 2.0, y1 * 2.0);
+    atomic_svg(path, |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(90)
+            .build_cartesian_2d((xa..xb).log_scale(), (ya..yb).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .x_labels(6)
+            .y_labels(8)
+            .light_line_style(TRANSPARENT)
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()?;
+        for (i, s) in series.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(positive).collect();
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))?
+                .label(s.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+            let flagged = s
+                .points
+                .iter()
+                .zip(&s.unconverged)
+                .filter(|(p, &bad)| bad && positive(p))
+                .map(|(p, _)| Cross::new(*p, 9, BLACK.stroke_width(3)));
+            chart.draw_series(flagged)?;
+        }
+        let (lx, ly) = ((xb / xa).ln(), (yb / ya).ln());
+        let corner = emptiest_corner(series, |(x, y)| {
+            (x > 0.0 && y > 0.0).then(|| ((x / xa).ln() / lx, (y / ya).ln() / ly))
+        });
+        chart
+            .configure_series_labels()
+            .position(corner)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()?;
@@ -135,18 +248,33 @@ pub fn log_plot(
     y_label: &str,
     series: &[Series],
 ) -> anyhow::Result<()> {
+    log_plot_marked(path, title, x_label, y_label, series, &Marks::default())
+}
+
+/// [`log_plot`] with `marks`: dashed vertical lines and ringed points, in the legend.
+pub fn log_plot_marked(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    marks: &Marks,
+) -> anyhow::Result<()> {
     let [x0, x1, y0, y1] = bounds(title, series, |p| p.1 > 0.0)?;
+    let (ya, yb) = (y0 / 2.0, y1 * 2.0);
     atomic_svg(path, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(90)
-            .build_cartesian_2d(x0..x1, (y0 / 2.0..y1 * 2.0).log_scale())?;
+            .build_cartesian_2d(x0..x1, (ya..yb).log_scale())?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
+            .x_labels(12)
+            .y_labels(12)
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
         for (i, s) in series.iter().enumerate() {
@@ -159,8 +287,41 @@ pub fn log_plot(
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
         }
+        for (i, (x, label)) in marks.lines.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()].mix(0.7);
+            // Dashes of a tenth of a decade, drawn as segments.
+            let decades = (yb / ya).log10();
+            let dash = 10f64.powf(decades / 60.0);
+            let mut segments = Vec::new();
+            let mut y = ya;
+            while y < yb {
+                segments.push(PathElement::new(
+                    vec![(*x, y), (*x, (y * dash).min(yb))],
+                    colour.stroke_width(1),
+                ));
+                y *= dash * dash;
+            }
+            chart
+                .draw_series(segments)?
+                .label(label.clone())
+                .legend(move |(lx, ly)| {
+                    PathElement::new(vec![(lx, ly - 6), (lx, ly + 6)], colour.stroke_width(2))
+                });
+        }
+        for (i, (p, label)) in marks.points.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            chart
+                .draw_series(std::iter::once(Circle::new(*p, 8, colour.stroke_width(2))))?
+                .label(label.clone())
+                .legend(move |(lx, ly)| Circle::new((lx + 10, ly), 5, colour.stroke_width(2)));
+        }
+        let ly = (yb / ya).ln();
+        let corner = emptiest_corner(series, |(x, y)| {
+            (y > 0.0).then(|| ((x - x0) / (x1 - x0), (y / ya).ln() / ly))
+        });
         chart
             .configure_series_labels()
+            .position(corner)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()?;

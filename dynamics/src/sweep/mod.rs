@@ -60,9 +60,12 @@ impl FrequencyGrid {
                 "must be finite and >= 0",
             ));
         }
-        if !(self.stop_hz.is_finite() && self.stop_hz > self.start_hz) {
+        if !(self.stop_hz.is_finite()
+            && self.stop_hz > self.start_hz
+            && self.stop_hz <= MAX_FREQUENCY_HZ)
+        {
             let allowed = format!(
-                "must be finite and > frequency.start_hz = {}",
+                "must be finite, > frequency.start_hz = {} and at most {MAX_FREQUENCY_HZ:e}",
                 self.start_hz
             );
             return Err(DynamicsError::range(
@@ -89,6 +92,9 @@ impl FrequencyGrid {
             .collect()
     }
 }
+
+/// Highest frequency of a sweep, Hz: an absorber's band ends far below 1 MHz.
+pub const MAX_FREQUENCY_HZ: f64 = 1e6;
 
 /// Most frequencies of one sweep: a 1 mHz step over 100 Hz, finer than any notch of a damped
 /// absorber needs; the frf.csv of this many rows is about 30 MB.
