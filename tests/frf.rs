@@ -215,6 +215,35 @@ fn default_job_writes_both_ports_and_the_report() {
             "report.md lacks {needle:?}:\n{report}"
         );
     }
+    // The caveats: y+ range, convergence kinds, and why the notch is not at f_a, with the notch
+    // of the same model without the port's damper.
+    for needle in [
+        "## What these numbers rest on",
+        "sweep points (",
+        "wall treatment's range",
+        "notch with the spring's loss alone",
+    ] {
+        assert!(report.contains(needle), "report.md lacks {needle:?}");
+    }
+    // Rounded numbers: no figure in the text carries more than six decimals.
+    let long = report
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter(|w| w.split_once('.').is_some_and(|(_, f)| f.len() > 6))
+        .collect::<Vec<_>>();
+    assert!(long.is_empty(), "unrounded figures in report.md: {long:?}");
+    // Each sub-folder is a set of its own, and the run's manifest lists every file below it.
+    let top: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+            .unwrap();
+    let names: Vec<&str> = top["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    for f in ["sudden/manifest.json", "frf-conical/manifest.json", "report.md"] {
+        assert!(names.contains(&f), "manifest.json lacks {f}");
+    }
     for f in [
         "sudden/damping.csv",
         "conical/damping.csv",

@@ -232,3 +232,24 @@ pub fn run(quick: bool, verbose: bool) -> anyhow::Result<Report> {
         wall_seconds: start.elapsed().as_secs_f64(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_inequality_prints_as_one() {
+        let rows = [
+            Check::bound("case a", "points that diverged", 0.0, 0.0, true, "none"),
+            Check::bound("case b", "ratio", 0.37, 0.5, false, "at least half"),
+            Check::relative("case c", "dp", 1.02, 1.0, 0.05, "closed form"),
+        ];
+        let t = table(&rows);
+        let lines: Vec<&str> = t.lines().collect();
+        assert!(lines[1].contains("<= 0.00000e0") && lines[1].contains("pass"), "{t}");
+        assert!(lines[2].contains(">= 5.00000e-1") && lines[2].contains("FAIL"), "{t}");
+        assert!(!lines[2].contains("-0.2600"), "an inequality shows no relative error: {t}");
+        assert!(lines[3].contains("+0.0200") && lines[3].contains("0.050"), "{t}");
+        assert!(t.ends_with("2 passed, 1 failed\n"), "{t}");
+    }
+}
