@@ -163,6 +163,16 @@ fn a_sweep_set_is_complete_and_an_earlier_one_is_refused_or_replaced() {
     assert!(!names.contains(&"notes.txt".to_string()));
 }
 
+/// A sweep of `case` into `out` running in the background, its output discarded.
+fn spawn_sweep(case: &Path, out: &Path) -> std::process::Child {
+    Command::new(BIN)
+        .args(["sweep", s(case), "--quiet", "--out", s(out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 /// Waits (at most 120 s) until `path` exists.
 fn wait_for(path: &Path) {
     let start = std::time::Instant::now();
@@ -181,12 +191,7 @@ fn a_killed_sweep_resumes_with_its_points_untouched_and_the_clean_table() {
     let dir = common::scratch("sets", "resume");
     let case = write_case(&dir, "case.toml", &sweep_case(6, 6, 22));
     let out = dir.join("out");
-    let mut child = Command::new(BIN)
-        .args(["sweep", s(&case), "--quiet", "--out", s(&out)])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_sweep(&case, &out);
     // Kill -9 as soon as one point is whole (its summary is written last).
     let start = std::time::Instant::now();
     let first = loop {
@@ -278,12 +283,7 @@ fn a_second_writer_is_locked_out() {
     // Big enough that the first sweep still runs when the second starts (several seconds).
     let case = write_case(&dir, "case.toml", &sweep_case(1, 6, 40));
     let out = dir.join("out");
-    let mut first = Command::new(BIN)
-        .args(["sweep", s(&case), "--quiet", "--out", s(&out)])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut first = spawn_sweep(&case, &out);
     wait_for(&out.join(".portdamp-journal"));
     let second = run(&["sweep", s(&case), "--quiet", "--force", "--out", s(&out)]);
     let still_running = first.try_wait().unwrap().is_none();
@@ -460,17 +460,21 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
             std::fs::copy(out.join(&f), edited.join(&f)).unwrap();
         }
     }
+    let edited_csv = edited.join("damping.csv");
+    let frf_on_edited = || {
+        run(&[
+            "frf",
+            s(&bare),
+            "--damping",
+            s(&edited_csv),
+            "--out",
+            s(&dir.join("c")),
+        ])
+    };
     let mut text = std::fs::read_to_string(edited.join("damping.csv")).unwrap();
     text = text.replacen("true", "false", 1);
     std::fs::write(edited.join("damping.csv"), text).unwrap();
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&edited.join("damping.csv")),
-        "--out",
-        s(&dir.join("c")),
-    ]);
+    let o = frf_on_edited();
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("changed since its run wrote it"),
@@ -478,14 +482,7 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
         stderr(&o)
     );
     std::fs::remove_file(edited.join("manifest.json")).unwrap();
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&edited.join("damping.csv")),
-        "--out",
-        s(&dir.join("c")),
-    ]);
+    let o = frf_on_edited();
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("did not finish"), "{}", stderr(&o));
     let o = run(&["compare", s(&out), s(&edited), "--out", s(&dir.join("d"))]);

@@ -38,6 +38,14 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
     out
 }
 
+/// The shipped `file` with its number literal number `pick` replaced by `value`.
+fn with_one_value_changed(file: &str, pick: prop::sample::Index, value: &str) -> String {
+    let text = shipped(file);
+    let spots = numbers(&text);
+    let (a, b) = spots[pick.index(spots.len())];
+    format!("{}{}{}", &text[..a], value, &text[b..])
+}
+
 /// Values a user might type by mistake, and the extremes.
 fn odd_value() -> impl Strategy<Value = String> {
     prop_oneof![
@@ -91,10 +99,7 @@ proptest! {
         pick in any::<prop::sample::Index>(),
         value in odd_value(),
     ) {
-        let text = shipped(file);
-        let spots = numbers(&text);
-        let (a, b) = spots[pick.index(spots.len())];
-        let changed = format!("{}{}{}", &text[..a], value, &text[b..]);
+        let changed = with_one_value_changed(file, pick, &value);
         match Case::from_toml(&changed) {
             Ok(case) => {
                 prop_assert!(case.fluid.density_kg_m3.is_finite() && case.fluid.density_kg_m3 > 0.0);
@@ -111,10 +116,7 @@ proptest! {
         pick in any::<prop::sample::Index>(),
         value in odd_value(),
     ) {
-        let text = shipped(file);
-        let spots = numbers(&text);
-        let (a, b) = spots[pick.index(spots.len())];
-        let changed = format!("{}{}{}", &text[..a], value, &text[b..]);
+        let changed = with_one_value_changed(file, pick, &value);
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
         match FrfCase::from_toml(&changed, &dir) {
             Ok(model) => {

@@ -106,6 +106,70 @@ fn atomic_svg(
     super::write_atomic(path, svg.as_bytes())
 }
 
+/// A chart of this module: an SVG canvas with f64 axes, linear or logarithmic.
+type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
+/// Draws `series` as lines with markers (none for `line_only`), crosses on the unconverged points
+/// under one "NOT converged" legend entry, leaving out the points `keep` refuses (log axes).
+fn draw_marked_series<X, Y>(
+    chart: &mut Chart<'_, '_, X, Y>,
+    series: &[Series],
+    keep: impl Fn(&(f64, f64)) -> bool,
+) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (i, s) in series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(&keep).collect();
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))?
+            .label(s.label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        if !s.line_only {
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+        }
+    }
+    let flagged: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().zip(&s.unconverged))
+        .filter(|(p, &bad)| bad && keep(p))
+        .map(|(p, _)| *p)
+        .collect();
+    if !flagged.is_empty() {
+        chart
+            .draw_series(
+                flagged
+                    .iter()
+                    .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
+            )?
+            .label("NOT converged")
+            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(3)));
+    }
+    Ok(())
+}
+
+/// Draws the legend in `corner`, over a translucent white box.
+fn draw_legend<'b, X, Y>(
+    chart: &mut Chart<'b, 'b, X, Y>,
+    corner: SeriesLabelPosition,
+) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
 /// Writes an SVG line plot with markers of `series` to `path`.
 pub fn line_plot(
     path: &Path,
@@ -133,47 +197,11 @@ pub fn line_plot(
             .x_desc(x_label)
             .y_desc(y_label)
             .draw()?;
-        for (i, s) in series.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    colour.stroke_width(2),
-                ))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            if !s.line_only {
-                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
-            }
-        }
-        let flagged: Vec<(f64, f64)> = series
-            .iter()
-            .flat_map(|s| s.points.iter().zip(&s.unconverged))
-            .filter(|(_, &bad)| bad)
-            .map(|(p, _)| *p)
-            .collect();
-        if !flagged.is_empty() {
-            chart
-                .draw_series(
-                    flagged
-                        .iter()
-                        .map(|&p| Cross::new(p, 9, BLACK.stroke_width(3))),
-                )?
-                .label("NOT converged")
-                .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(3)));
-        }
+        draw_marked_series(&mut chart, series, |_| true)?;
         let corner = emptiest_corner(series, |(x, y)| {
             Some(((x - xa) / (xb - xa), (y - ya) / (yb - ya)))
         });
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, corner)
     })
 }
 
@@ -207,35 +235,12 @@ pub fn loglog_plot(
             .x_label_formatter(&|v| format!("{v:.0e}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
-        for (i, s) in series.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(positive).collect();
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
-            let flagged = s
-                .points
-                .iter()
-                .zip(&s.unconverged)
-                .filter(|(p, &bad)| bad && positive(p))
-                .map(|(p, _)| Cross::new(*p, 9, BLACK.stroke_width(3)));
-            chart.draw_series(flagged)?;
-        }
+        draw_marked_series(&mut chart, series, positive)?;
         let (lx, ly) = ((xb / xa).ln(), (yb / ya).ln());
         let corner = emptiest_corner(series, |(x, y)| {
             (x > 0.0 && y > 0.0).then(|| ((x / xa).ln() / lx, (y / ya).ln() / ly))
         });
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, corner)
     })
 }
 
@@ -319,12 +324,6 @@ pub fn log_plot_marked(
         let corner = emptiest_corner(series, |(x, y)| {
             (y > 0.0).then(|| ((x - x0) / (x1 - x0), (y / ya).ln() / ly))
         });
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, corner)
     })
 }

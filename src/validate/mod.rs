@@ -246,10 +246,22 @@ mod tests {
         ];
         let t = table(&rows);
         let lines: Vec<&str> = t.lines().collect();
-        assert!(lines[1].contains("<= 0.00000e0") && lines[1].contains("pass"), "{t}");
-        assert!(lines[2].contains(">= 5.00000e-1") && lines[2].contains("FAIL"), "{t}");
-        assert!(!lines[2].contains("-0.2600"), "an inequality shows no relative error: {t}");
-        assert!(lines[3].contains("+0.0200") && lines[3].contains("0.050"), "{t}");
+        assert!(
+            lines[1].contains("<= 0.00000e0") && lines[1].contains("pass"),
+            "{t}"
+        );
+        assert!(
+            lines[2].contains(">= 5.00000e-1") && lines[2].contains("FAIL"),
+            "{t}"
+        );
+        assert!(
+            !lines[2].contains("-0.2600"),
+            "an inequality shows no relative error: {t}"
+        );
+        assert!(
+            lines[3].contains("+0.0200") && lines[3].contains("0.050"),
+            "{t}"
+        );
         assert!(t.ends_with("2 passed, 1 failed\n"), "{t}");
     }
 }
