@@ -259,6 +259,12 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // An interrupted run removes its temporary files and exits as shells expect (128 + SIGINT).
+    let _ = ctrlc::set_handler(|| {
+        portdamp::output::run_set::abandon_open_sets();
+        eprintln!("interrupted: the output folder has no manifest.json (an incomplete set)");
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve {

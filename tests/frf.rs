@@ -272,3 +272,88 @@ fn shipped_spring_table_is_the_built_in_appendix_g_data() {
     assert_eq!(a["isolation_frequency_hz"], b["isolation_frequency_hz"]);
     assert_eq!(a["notch"], b["notch"]);
 }
+
+/// A hand-made table of F = c_q v|v| at `velocities`, written alone in its own folder (no
+/// manifest: read as a hand-made table), with `converged` per row.
+fn hand_table(dir: &Path, velocities: &[f64], converged: &[bool], sign: f64) -> PathBuf {
+    let folder = dir.join("table");
+    std::fs::create_dir_all(&folder).unwrap();
+    let mut csv = String::from(
+        "velocity_m_s,dp_inlet_pa,dp_outlet_pa,dp_total_pa,force_z_n,damping_n_s_m,converged\n",
+    );
+    for (v, ok) in velocities.iter().zip(converged) {
+        let f = sign * 2.0e5 * v * v.abs();
+        let dp = f / 3.8e-4;
+        csv.push_str(&format!(
+            "{v},{},{},{dp},{f},{},{ok}\n",
+            0.4 * dp,
+            0.6 * dp,
+            f / v
+        ));
+    }
+    let path = folder.join("damping.csv");
+    std::fs::write(&path, csv).unwrap();
+    path
+}
+
+#[test]
+fn frf_refuses_tables_no_port_gives_and_warns_of_a_notch_out_of_range() {
+    let model = case_text("screen-absorber.toml");
+    let v = [0.005, 0.01, 0.02, 0.05, 0.1];
+    // One unconverged row: refused, naming the flag that leaves it out.
+    let dir = scratch("refuse-unconverged");
+    let table = hand_table(&dir, &v, &[true, true, false, true, true], 1.0);
+    let (code, err, _) = frf(&dir, &model, Some(&table));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--skip-unconverged") && err.contains("0.02"),
+        "{err}"
+    );
+    // With the flag the row is left out with a warning and the FRF is written.
+    let path = dir.join("model.toml");
+    let o = Command::new(BIN)
+        .args([
+            "frf",
+            path.to_str().unwrap(),
+            "--damping",
+            table.to_str().unwrap(),
+        ])
+        .args([
+            "--skip-unconverged",
+            "--out",
+            dir.join("skipped").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("0.02 m/s did not converge"), "{err}");
+    // Every row unconverged: said so, not "0 rows with distinct non-zero |velocity|".
+    let dir = scratch("refuse-all-unconverged");
+    let table = hand_table(&dir, &v, &[false; 5], 1.0);
+    let (code, err, _) = frf(&dir, &model, Some(&table));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("all 5 rows have converged = false"), "{err}");
+    // A force against the flow: a sign error, refused.
+    let dir = scratch("refuse-flipped");
+    let table = hand_table(&dir, &v, &[true; 5], -1.0);
+    let (code, err, _) = frf(&dir, &model, Some(&table));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("negative damping"), "{err}");
+    // A sweep that stops below the isolation frequency (21.2 Hz) warns that it has no notch.
+    let dir = scratch("notch-out-of-range");
+    let low = model.replace("stop_hz = 40.0", "stop_hz = 15.0");
+    let (code, err, s) = frf(&dir, &low, None);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("lies outside the swept"), "{err}");
+    assert!(s["isolation_frequency_hz"].as_f64().unwrap() > 15.0);
+    // A misspelled [hydraulic] key is refused, naming the section.
+    let dir = scratch("hydraulic-typo");
+    let typo = model.replace("port_length_m = 0.205", "port_lenght_m = 0.205");
+    let (code, err, _) = frf(&dir, &typo, None);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("[hydraulic]") && err.contains("port_lenght_m"),
+        "{err}"
+    );
+}

@@ -543,3 +543,29 @@ fn frf_and_mesh_folders_are_sets_too() {
     let o = run(&["mesh", s(&case), "--out", s(&mesh)]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+#[test]
+fn an_interrupted_sweep_leaves_no_temporaries_and_resumes() {
+    let dir = common::scratch("sets", "interrupt");
+    let case = write_case(&dir, "case.toml", &sweep_case(8, 6, 22));
+    let out = dir.join("out");
+    let mut child = spawn_sweep(&case, &out);
+    wait_for(&out.join("summary-00.json"));
+    // SAFETY: a signal to the child this test started and has not reaped.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+    let status = child.wait().unwrap();
+    // Six points of about half a second each, two at a time: the first is whole long before
+    // the last.
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(!out.join("manifest.json").exists());
+    let temporaries: Vec<String> = all_files(&out)
+        .into_iter()
+        .filter(|f| f.contains(".tmp-"))
+        .collect();
+    assert!(temporaries.is_empty(), "{temporaries:?}");
+    let o = run(&["sweep", s(&case), "--quiet", "--resume", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_complete_set(&out, &case);
+}

@@ -58,6 +58,8 @@ fn verify_finds_second_order_convergence_to_hagen_poiseuille() {
         &[],
     );
     assert_eq!(code, 0, "{err}");
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"verify.json\"") && manifest.contains("\"complete\": true"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("verify.json")).unwrap()).unwrap();
     let meshes = json["meshes"].as_array().unwrap();

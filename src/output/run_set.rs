@@ -342,6 +342,18 @@ impl Drop for RunSet {
     }
 }
 
+/// On an interrupt (Ctrl-C, SIGTERM): removes the temporary files of every open set, leaving its
+/// journal (so the next run in the folder knows the files) and no manifest (so no reader takes
+/// the folder for a complete set). A `kill -9` cannot be caught; the next run cleans up then.
+pub fn abandon_open_sets() {
+    // try_lock: the interrupted thread may hold the registry; its folders are cleaned next run.
+    if let Ok(open) = OPEN.try_lock() {
+        for r in open.iter() {
+            remove_temporaries(&r.dir);
+        }
+    }
+}
+
 /// Records a file just written at `path` in every open set whose folder holds it (or only in
 /// set `only`), in memory and in the set's journal.
 pub(crate) fn record(path: &Path) {
