@@ -569,3 +569,27 @@ fn an_interrupted_sweep_leaves_no_temporaries_and_resumes() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_complete_set(&out, &case);
 }
+
+#[test]
+fn a_closed_pipe_ends_the_process_quietly() {
+    // `portdamp mesh case.toml | head -1`: the reader has gone before the first line.
+    let dir = common::scratch("sets", "pipe");
+    let case = write_case(&dir, "case.toml", &sweep_case(0, 2, 8));
+    let mut child = Command::new(BIN)
+        .args(["mesh", s(&case), "--out", s(&dir.join("mesh"))])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    use std::os::unix::process::ExitStatusExt;
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(
+        o.status.signal(),
+        Some(libc::SIGPIPE),
+        "{:?}: {err}",
+        o.status
+    );
+}
