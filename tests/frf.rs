@@ -231,6 +231,51 @@ fn default_job_writes_both_ports_and_the_report() {
         .filter(|w| w.split_once('.').is_some_and(|(_, f)| f.len() > 6))
         .collect::<Vec<_>>();
     assert!(long.is_empty(), "unrounded figures in report.md: {long:?}");
+    // The README's quick-start figures are this run's, rounded as printed there.
+    let json = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(f)).unwrap()).unwrap()
+    };
+    let readme =
+        std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let (sudden, conical) = (
+        json("frf-sudden/summary.json"),
+        json("frf-conical/summary.json"),
+    );
+    let notch = |s: &serde_json::Value| {
+        (
+            s["notch"]["force_transmissibility"].as_f64().unwrap(),
+            s["notch"]["frequency_hz"].as_f64().unwrap(),
+            s["isolation_frequency_hz"].as_f64().unwrap(),
+        )
+    };
+    let ((ds, fs, fas), (dc, fc, fac)) = (notch(&sudden), notch(&conical));
+    let l_eq = json("conical/damping.json")["port"]["hydraulic"]["port_length_m"]
+        .as_f64()
+        .unwrap();
+    for figure in [
+        format!("|F_o/F_0| = {ds:.3} sudden at {fs:.1} Hz"),
+        format!("{dc:.3} conical at {fc:.1} Hz"),
+        format!("({l_eq:.3} m against 0.205 m)"),
+        format!("(f_a {fac:.1} Hz against {fas:.1} Hz)"),
+    ] {
+        assert!(
+            readme.contains(&figure),
+            "README lacks the run's {figure:?}"
+        );
+    }
+    let shift = |way: &str| {
+        let f = |tag: &str| {
+            json(&format!("frf-{way}-{tag}/summary.json"))["notch"]["frequency_hz"]
+                .as_f64()
+                .unwrap()
+        };
+        100.0 * (1.0 - f("oscillating") / f("quasi-steady"))
+    };
+    let (ss, sc) = (shift("sudden"), shift("conical"));
+    assert!(
+        readme.contains(&format!("{ss:.0} % (sudden) and {sc:.1} % (conical) lower")),
+        "README's oscillating-flow notch shifts are not {ss:.1} % and {sc:.1} %"
+    );
     // Each sub-folder is a set of its own, and the run's manifest lists every file below it.
     let top: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
