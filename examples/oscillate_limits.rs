@@ -30,6 +30,7 @@ fn main() -> anyhow::Result<()> {
         phases: 0,
         probe_planes_m: None,
         outer_tolerance: oscillation::OUTER_TOLERANCE,
+        outer_correctors: oscillation::OUTER_CORRECTORS,
     };
     let u = x * omega;
     let table = if kc > 1.0 {

@@ -1,5 +1,6 @@
 //! Periodic-solve settings study: `cargo run --release --example oscillate_study -- CASE MODEL
-//! FREQUENCY_HZ AMPLITUDE_M STEPS OUTER_TOLERANCE` prints c_eq, L_eq, cycles and cost.
+//! FREQUENCY_HZ AMPLITUDE_M STEPS OUTER_TOLERANCE` prints c_eq, L_eq, cycles and cost;
+//! `CORRECTORS=N` sets the outer iterations a step may take.
 
 fn main() -> anyhow::Result<()> {
     let a: Vec<String> = std::env::args().skip(1).collect();
@@ -16,6 +17,10 @@ fn main() -> anyhow::Result<()> {
         phases: 0,
         probe_planes_m: None,
         outer_tolerance: a[5].parse()?,
+        outer_correctors: match std::env::var("CORRECTORS") {
+            Ok(n) => n.parse()?,
+            Err(_) => portdamp::oscillation::OUTER_CORRECTORS,
+        },
     };
     let mut trace = Vec::new();
     let r = portdamp::oscillation::oscillate(&case, &o, None, |r| trace.push(*r))?;

@@ -57,6 +57,8 @@ pub struct Oscillation {
     pub probe_planes_m: Option<[f64; 2]>,
     /// A step's outer iterations end below this residual ([`OUTER_TOLERANCE`]).
     pub outer_tolerance: f64,
+    /// Outer iterations a step may take at most ([`OUTER_CORRECTORS`]).
+    pub outer_correctors: usize,
 }
 
 /// Relative change of the cycle energy from one cycle to the next below which the cycles
@@ -72,9 +74,9 @@ pub const STEPS_PER_CYCLE: usize = 128;
 /// 1e-5 (the iteration error stays below the time error of [`STEPS_PER_CYCLE`]).
 pub const OUTER_TOLERANCE: f64 = 1e-3;
 
-/// Outer iterations a step may take at most. SST steps of the seed sudden port at KC 20 reach
-/// it with residuals up to 8e-2; with 60 (41 taken on average, the largest residual 9e-3) c_eq
-/// moved by 0.02 % and L_eq by 0.04 % (10 Hz; `examples/oscillate_study.rs`).
+/// Outer iterations a step may take at most. SST steps of the seed ports at KC 20 reach it with
+/// residuals up to 0.25; with 60, c_eq moved by 0.02 % (sudden) and 0.10 % (conical), L_eq by
+/// 0.04 % (10 Hz; `CORRECTORS=60 examples/oscillate_study.rs`, docs/oscillation.md).
 pub const OUTER_CORRECTORS: usize = 20;
 
 /// Cycles at most unless asked otherwise.
@@ -291,7 +293,7 @@ pub fn oscillate(
         energy_tolerance: ENERGY_TOLERANCE,
         phases: o.phases,
         start_time_s: 0.25 * period,
-        outer_correctors: OUTER_CORRECTORS,
+        outer_correctors: o.outer_correctors,
         outer_tolerance: o.outer_tolerance,
         relax_u: 0.9,
         relax_turbulence: 0.9,

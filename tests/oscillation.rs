@@ -58,6 +58,7 @@ fn drive(case: &Case, wo: f64, kc: f64, steps: usize) -> Oscillation {
         phases: 0,
         probe_planes_m: None,
         outer_tolerance: oscillation::OUTER_TOLERANCE,
+        outer_correctors: oscillation::OUTER_CORRECTORS,
     }
 }
 

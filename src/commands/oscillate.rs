@@ -121,6 +121,7 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
         phases: oscillation::PHASES,
         probe_planes_m: None,
         outer_tolerance: oscillation::OUTER_TOLERANCE,
+        outer_correctors: oscillation::OUTER_CORRECTORS,
     };
     oscillation::check(&case, &drive)?;
     let (set, o) = open_set(&text, &case, o)?;
@@ -438,6 +439,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                 phases: 0,
                 probe_planes_m: None,
                 outer_tolerance: oscillation::OUTER_TOLERANCE,
+                outer_correctors: oscillation::OUTER_CORRECTORS,
             })
         })
         .collect();

@@ -94,6 +94,7 @@ pub fn run(
         probe_planes_m: Some([0.025, 0.055]),
         // An order study needs the iteration error far below the discretisation error.
         outer_tolerance: 1e-6,
+        outer_correctors: crate::oscillation::OUTER_CORRECTORS,
     };
     let out = oscillation::oscillate(&case, &o, None, |_| {})?;
     let last = &out.records[out.records.len() - steps..];
