@@ -371,17 +371,27 @@ fn need(v: Option<f64>, key: &str, what: &str) -> Result<f64, CaseError> {
 
 /// Checks a relative velocity: finite, non-zero, |v| <= 100 m/s.
 pub fn check_velocity(key: &str, v: f64) -> Result<f64, CaseError> {
-    if v.is_finite() && v != 0.0 && v.abs() <= 100.0 {
+    // The damping table's own range (1 nm/s: no sleeve moves slower; below it the mesh's wall
+    // cells, sized from the wall shear, underflow).
+    let min = dynamics::damping::table::MIN_SPEED_M_S;
+    if v.is_finite() && (min..=100.0).contains(&v.abs()) {
         Ok(v)
     } else {
         Err(bad(
             key,
             v,
-            "must be a finite, non-zero velocity in m/s with |v| <= 100 (zero flow has no damping coefficient; \
-             negative means reverse flow)",
+            &format!(
+                "must be a velocity in m/s with {min:e} <= |v| <= 100 (zero flow has no damping \
+                 coefficient; negative means reverse flow)"
+            ),
         ))
     }
 }
+
+/// Densities of a liquid or gas, kg/m^3: from a rarefied gas to beyond mercury (13.5e3).
+const DENSITY_RANGE_KG_M3: [f64; 2] = [1e-3, 1e5];
+/// Dynamic viscosities, Pa s: from a gas (1e-5) to a stiff grease (1e4), with room.
+const VISCOSITY_RANGE_PA_S: [f64; 2] = [1e-7, 1e5];
 
 fn port_end(key: &str, raw: Option<RawEnd>, reservoir_d: f64) -> Result<PortEnd, CaseError> {
     match raw {
@@ -444,11 +454,13 @@ impl Case {
             "fluid.viscosity",
             "a dynamic viscosity in Pa s > 0",
         )?;
-        if !(density.is_finite() && density > 0.0) {
-            return Err(bad("fluid.density", density, "must be > 0 kg/m^3").into());
-        }
-        if !(viscosity.is_finite() && viscosity > 0.0) {
-            return Err(bad("fluid.viscosity", viscosity, "must be > 0 Pa s").into());
+        for (key, v, [lo, hi], unit) in [
+            ("fluid.density", density, DENSITY_RANGE_KG_M3, "kg/m^3"),
+            ("fluid.viscosity", viscosity, VISCOSITY_RANGE_PA_S, "Pa s"),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(bad(key, v, &format!("must lie in [{lo:e}, {hi:e}] {unit}")).into());
+            }
         }
         let pressure_level = PressureLevel {
             mean_pressure_pa: rf.mean_pressure.unwrap_or(DEFAULT_MEAN_PRESSURE_PA),
@@ -626,6 +638,9 @@ impl Case {
     /// but moves it slower), so the port fluid's mass is `rho A_d L_eq` and the lever `(D/d)^2`.
     /// `None` for an outline without a port body (a plain pipe).
     pub fn hydraulic_port(&self) -> Option<dynamics::HydraulicPort> {
+        if self.kind == GeometryKind::Pipe {
+            return None;
+        }
         Some(dynamics::HydraulicPort {
             reservoir_diameter_m: self.inlet_diameter_m,
             port_diameter_m: self.port_diameter_m,

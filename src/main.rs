@@ -252,13 +252,6 @@ fn existing(force: bool) -> Existing {
 }
 
 fn main() -> ExitCode {
-    // Die quietly on a closed pipe (`portdamp mesh case.toml | head -1`) as Unix tools do,
-    // instead of panicking in println!; std has no stable switch for it, hence libc.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
     // An interrupted run removes its temporary files and exits as shells expect (128 + SIGINT).
     let _ = ctrlc::set_handler(|| {
         portdamp::output::run_set::abandon_open_sets();

@@ -130,7 +130,7 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         (
             "zero-velocity",
             sudden.replace("velocity = 0.05 ", "velocity = 0.0 "),
-            "flow.velocity = 0: must be a finite, non-zero velocity",
+            "flow.velocity = 0: must be a velocity in m/s with 1e-9 <= |v| <= 100",
         ),
         (
             "model",

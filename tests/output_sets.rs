@@ -309,32 +309,54 @@ fn a_second_writer_is_locked_out() {
 #[test]
 fn a_full_disk_leaves_no_manifest_and_no_temporary_files() {
     let dir = common::scratch("sets", "full");
-    let case = write_case(&dir, "case.toml", &sweep_case(2, 3, 8));
-    let out = dir.join("out");
-    // RLIMIT_FSIZE of 64 KiB with SIGXFSZ ignored: writes past it fail with EFBIG, as on a full
-    // disk; the point fields (about 200 kB) cannot be written.
-    let o = Command::new("bash")
-        .arg("-c")
-        .arg(format!(
-            "trap '' XFSZ; ulimit -f 64; exec {BIN} sweep {} --quiet --out {}",
-            s(&case),
-            s(&out)
-        ))
-        .output()
-        .unwrap();
-    assert!(!o.status.success(), "a sweep that cannot write must fail");
-    assert!(stderr(&o).contains("writing"), "{}", stderr(&o));
-    assert!(!out.join("manifest.json").exists());
-    let temporaries: Vec<String> = all_files(&out)
-        .into_iter()
-        .filter(|f| f.contains(".tmp-"))
+    // Meshed for a wall y+ at each velocity, so the points' field files differ in size.
+    let text = sweep_case(2, 3, 8) + "first_cell_yplus = 1\n";
+    let case = write_case(&dir, "case.toml", &text);
+    let probe = dir.join("probe");
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&probe)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let sizes: Vec<u64> = (0..3)
+        .map(|i| {
+            std::fs::metadata(probe.join(format!("fields-{i:02}.vtu")))
+                .unwrap()
+                .len()
+        })
         .collect();
-    assert!(temporaries.is_empty(), "{temporaries:?}");
-    // A reader refuses what it left.
-    if out.join("damping.csv").exists() {
-        let model = format!("{}/cases/fig-c3.toml", env!("CARGO_MANIFEST_DIR"));
-        let o = run(&["frf", &model, "--damping", s(&out.join("damping.csv"))]);
-        assert_eq!(o.status.code(), Some(2));
+    let (lo, hi) = (*sizes.iter().min().unwrap(), *sizes.iter().max().unwrap());
+    assert!(
+        hi > lo + 4096,
+        "the points' fields must differ in size: {sizes:?}"
+    );
+    // RLIMIT_FSIZE between the smallest and the largest file, SIGXFSZ ignored: writes past it
+    // fail with EFBIG, as on a full disk, for some points and not others.
+    for (tag, limit_kib) in [("all", 64), ("some", (lo + hi) / 2 / 1024)] {
+        let out = dir.join(tag);
+        let o = Command::new("bash")
+            .arg("-c")
+            .arg(format!(
+                "trap '' XFSZ; ulimit -f {limit_kib}; exec {BIN} sweep {} --quiet --out {}",
+                s(&case),
+                s(&out)
+            ))
+            .output()
+            .unwrap();
+        assert!(
+            !o.status.success(),
+            "{tag}: a sweep that cannot write must fail"
+        );
+        assert!(stderr(&o).contains("writing"), "{}", stderr(&o));
+        assert!(!out.join("manifest.json").exists(), "{tag}: no manifest");
+        let temporaries: Vec<String> = all_files(&out)
+            .into_iter()
+            .filter(|f| f.contains(".tmp-"))
+            .collect();
+        assert!(temporaries.is_empty(), "{tag}: {temporaries:?}");
+        // A reader refuses what it left.
+        if out.join("damping.csv").exists() {
+            let model = format!("{}/cases/fig-c3.toml", env!("CARGO_MANIFEST_DIR"));
+            let o = run(&["frf", &model, "--damping", s(&out.join("damping.csv"))]);
+            assert_eq!(o.status.code(), Some(2));
+        }
     }
 }
 
@@ -571,25 +593,163 @@ fn an_interrupted_sweep_leaves_no_temporaries_and_resumes() {
 }
 
 #[test]
-fn a_closed_pipe_ends_the_process_quietly() {
-    // `portdamp mesh case.toml | head -1`: the reader has gone before the first line.
+fn a_closed_pipe_neither_panics_nor_stops_the_run_before_its_manifest() {
+    // `portdamp sweep case.toml | head -1`: the reader has gone before the first line; the
+    // sweep still finishes its set.
     let dir = common::scratch("sets", "pipe");
-    let case = write_case(&dir, "case.toml", &sweep_case(0, 2, 8));
+    let case = write_case(&dir, "case.toml", &sweep_case(0, 3, 8));
+    let out = dir.join("out");
     let mut child = Command::new(BIN)
-        .args(["mesh", s(&case), "--out", s(&dir.join("mesh"))])
+        .args(["sweep", s(&case), "--quiet", "--out", s(&out)])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     drop(child.stdout.take());
     let o = child.wait_with_output().unwrap();
-    use std::os::unix::process::ExitStatusExt;
     let err = stderr(&o);
     assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(
-        o.status.signal(),
-        Some(libc::SIGPIPE),
-        "{:?}: {err}",
-        o.status
+    assert!(o.status.success(), "{:?}: {err}", o.status);
+    assert_complete_set(&out, &case);
+}
+
+#[test]
+fn readers_check_the_whole_set_and_resume_checks_each_points_files() {
+    let dir = common::scratch("sets", "whole");
+    let case = write_case(&dir, "case.toml", &sweep_case(3, 4, 8));
+    let out = dir.join("out");
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bare = model_without_port(&dir);
+    let copy = |tag: &str| -> PathBuf {
+        let to = dir.join(tag);
+        std::fs::create_dir_all(&to).unwrap();
+        for f in all_files(&out) {
+            std::fs::copy(out.join(&f), to.join(&f)).unwrap();
+        }
+        to
+    };
+    // The port record beside the table, edited: frf must not take the edited port.
+    let edited = copy("edited-json");
+    let json = std::fs::read_to_string(edited.join("damping.json")).unwrap();
+    std::fs::write(
+        edited.join("damping.json"),
+        json.replacen("\"port_diameter_m\": ", "\"port_diameter_m\": 1", 1),
+    )
+    .unwrap();
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&edited.join("damping.csv")),
+        "--out",
+        s(&dir.join("f1")),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("damping.json"), "{}", stderr(&o));
+    // A point's fields deleted: the set is not the run's.
+    let gone = copy("gone-fields");
+    std::fs::remove_file(gone.join("fields-01.vtu")).unwrap();
+    let o = run(&["compare", s(&out), s(&gone), "--out", s(&dir.join("c1"))]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // Manifest and table gone but the lock left: still a portdamp folder, not a hand-made table.
+    let bare_set = copy("no-manifest");
+    std::fs::remove_file(bare_set.join("manifest.json")).unwrap();
+    std::fs::remove_file(bare_set.join("damping.json")).unwrap();
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&bare_set.join("damping.csv")),
+        "--out",
+        s(&dir.join("f2")),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // --resume re-solves a point whose fields were damaged, keeping the others.
+    let damaged = copy("damaged");
+    std::fs::write(damaged.join("fields-02.vtu"), "garbage").unwrap();
+    let o = run(&[
+        "sweep",
+        s(&case),
+        "--quiet",
+        "--resume",
+        "--out",
+        s(&damaged),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("resume: 3 of 4 point(s) kept"),
+        "{}",
+        stderr(&o)
     );
+    assert_complete_set(&damaged, &case);
+    assert_eq!(
+        std::fs::read(damaged.join("fields-02.vtu")).unwrap(),
+        std::fs::read(out.join("fields-02.vtu")).unwrap()
+    );
+    // An output folder that holds the run's own input is refused, and the input stays.
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&out.join("damping.csv")),
+        "--force",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("holds the input"), "{}", stderr(&o));
+    assert_complete_set(&out, &case);
+    // --resume continues only a sweep: into an frf folder it is refused, not a replacement.
+    let frf_out = dir.join("f3");
+    let o = run(&[
+        "frf",
+        s(&bare),
+        "--damping",
+        s(&out.join("damping.csv")),
+        "--out",
+        s(&frf_out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&[
+        "sweep",
+        s(&case),
+        "--quiet",
+        "--resume",
+        "--out",
+        s(&frf_out),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(frf_out.join("frf.csv").exists());
+}
+
+#[test]
+fn the_default_job_keeps_its_sub_folders_locked_until_it_ends() {
+    let dir = common::scratch("sets", "run-lock");
+    let out = dir.join("run");
+    let mut job = Command::new(BIN)
+        .args(["run", "--quiet", "--out", s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for(&out.join("sudden/manifest.json"));
+    let case = write_case(&dir, "case.toml", &sweep_case(0, 2, 8));
+    let intruder = run(&[
+        "sweep",
+        s(&case),
+        "--quiet",
+        "--force",
+        "--out",
+        s(&out.join("sudden")),
+    ]);
+    let still_running = job.try_wait().unwrap().is_none();
+    assert!(job.wait().unwrap().success());
+    assert!(
+        still_running,
+        "the job ended before the second writer tried"
+    );
+    assert_eq!(intruder.status.code(), Some(2), "{}", stderr(&intruder));
+    let m = manifest(&out.join("sudden"));
+    assert_eq!(m["case_name"], "sudden");
 }

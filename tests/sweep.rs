@@ -178,7 +178,7 @@ fn bad_sweep_input_exits_2() {
                 "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
                 "velocities = [0.0, 0.01]",
             ),
-            "flow.velocities[0] = 0: must be a finite, non-zero",
+            "flow.velocities[0] = 0: must be a velocity in m/s with 1e-9 <= |v| <= 100",
         ),
         (
             "intensity",

@@ -45,6 +45,9 @@ fn read_sweep(dir: &Path) -> anyhow::Result<(String, Vec<[f64; 5]>)> {
 
 /// The `compare` subcommand.
 pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<()> {
+    for d in dirs {
+        run_set::refuse_input_inside(out, "DIR", &d.join("damping.json"))?;
+    }
     let sweeps: Vec<(String, Vec<[f64; 5]>)> = dirs
         .iter()
         .map(|d| read_sweep(d))
@@ -92,10 +95,12 @@ pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<(
     )?;
     let (base_name, base) = &sweeps[0];
     for (name, rows) in sweeps.iter().skip(1) {
-        println!("{name} relative to {base_name}:");
-        println!(
+        crate::say!("{name} relative to {base_name}:");
+        crate::say!(
             "{:>10} {:>16} {:>12}",
-            "v [m/s]", "dp_total ratio", "c ratio"
+            "v [m/s]",
+            "dp_total ratio",
+            "c ratio"
         );
         for r in rows {
             if let Some(b) = base.iter().find(|b| b[0] == r[0]) {
@@ -104,7 +109,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<(
                 } else {
                     ""
                 };
-                println!(
+                crate::say!(
                     "{:>10.4} {:>16.4} {:>12.4}{flag}",
                     r[0],
                     r[1] / b[1],
@@ -114,7 +119,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<(
         }
     }
     set.finish()?;
-    println!(
+    crate::say!(
         "wrote {}/compare-damping.svg, compare-pressure-drop.svg, compare-force.svg",
         out.display()
     );

@@ -22,7 +22,7 @@ pub fn run(
              flow.model = \"k-epsilon\" (log-law wall functions) is the same model in both codes"
         );
     }
-    println!(
+    crate::say!(
         "wrote an OpenFOAM case to {}: {} cells, {} points, {} faces ({} internal), wedge {} deg; run: \
          (cd {} && checkMesh && simpleFoam)",
         out.display(),

@@ -320,7 +320,7 @@ pub fn print_summary(label: &str, s: &FrfSummary) {
     let fa = s
         .isolation_frequency_hz
         .map_or("none".to_string(), |f| format!("{f:.4} Hz"));
-    println!(
+    crate::say!(
         "{label}: natural frequencies {:?} Hz, isolation frequency {fa}",
         s.natural_frequencies_hz
             .iter()
@@ -328,7 +328,7 @@ pub fn print_summary(label: &str, s: &FrfSummary) {
             .collect::<Vec<_>>()
     );
     if let Some(n) = &s.notch {
-        println!("  notch at {:.4} Hz: |F_o/F_0| = {:.4e}, floor set by the {:?} (spring eta k {:.3e} N/m, port w c {:.3e} N/m)", n.frequency_hz, n.force_transmissibility, n.floor, n.spring_loss_n_m, n.damper_loss_n_m);
+        crate::say!("  notch at {:.4} Hz: |F_o/F_0| = {:.4e}, floor set by the {:?} (spring eta k {:.3e} N/m, port w c {:.3e} N/m)", n.frequency_hz, n.force_transmissibility, n.floor, n.spring_loss_n_m, n.damper_loss_n_m);
     }
     for w in &s.warnings {
         eprintln!("warning: {label}: {w}");
@@ -344,13 +344,25 @@ pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> any
     let (damping, oscillation) = (inputs.damping, inputs.oscillation);
     for (key, path) in [("--damping", damping), ("--oscillation", oscillation)] {
         if let Some(p) = path {
+            run_set::refuse_input_inside(out, key, p)?;
             run_set::check_member(key, p)?;
+        }
+    }
+    // The port record beside the table is read too: it must be of the same complete set.
+    if let Some(csv) = damping {
+        let json = csv
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .join("damping.json");
+        if json.exists() {
+            run_set::check_member("--damping", &json)?;
         }
     }
     let port = recorded_port(inputs)?;
     let case = FrfCase::read_with_port(model, port.as_ref().map(|p| p.0))?;
     if let (Some((p, source)), true) = (&port, case.port_from_inputs) {
-        println!(
+        crate::say!(
             "port from {source}: D = {} m, d = {} m, equivalent length {:.6} m, rho = {} kg/m^3: \
              m_B = {:.5} kg, R/r = {:.4}",
             p.reservoir_diameter_m,
@@ -419,7 +431,7 @@ pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> any
     plot(out, &runs)?;
     set.finish()?;
     print_summary(&label, &summary);
-    println!(
+    crate::say!(
         "wrote {}/frf.csv, summary.json, alpha*1.svg, force-transmissibility.svg",
         out.display()
     );

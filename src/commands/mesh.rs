@@ -34,7 +34,7 @@ pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<(
     let mesh = Mesh::build(&case.outline, &controls)?;
     let q = quality::check(&mesh, &case.outline)
         .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
-    println!(
+    crate::say!(
         "{}: {} cells in {} blocks, {} faces; max non-orthogonality {:.1} deg, max aspect ratio {:.1}, \
          closure error {:.1e}, min volume {:.3e} m^3/rad",
         case.name,
@@ -47,7 +47,7 @@ pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<(
         q.min_volume
     );
     for p in &mesh.patches {
-        println!("  patch {:<10} {:>6} faces", p.kind.name(), p.end - p.start);
+        crate::say!("  patch {:<10} {:>6} faces", p.kind.name(), p.end - p.start);
     }
     let set = RunSet::open(out, "mesh", &case.name, text.as_bytes(), existing)?;
     let path = set.dir().join("mesh.vtu");
@@ -62,6 +62,6 @@ pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<(
         }],
     )?;
     set.finish()?;
-    println!("wrote {}", path.display());
+    crate::say!("wrote {}", path.display());
     Ok(())
 }

@@ -103,6 +103,7 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
     let text = crate::commands::solve::read_case_text(case_path)?;
     let case = read_case(case_path, o.model.as_deref())?;
     if let Some(table) = &o.table {
+        crate::output::run_set::refuse_input_inside(&o.out, "--table", table)?;
         crate::output::run_set::check_member("--table", table)?;
     }
     if o.map {
@@ -424,6 +425,17 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                 key: key.to_string(),
                 value: v.to_string(),
                 allowed: format!("every value must be positive and at most {top} (Hz or m)"),
+            }
+            .into());
+        }
+        // The map interpolates between its points: one value twice is no grid.
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(CaseError {
+                key: key.to_string(),
+                value: w[0].to_string(),
+                allowed: "every value once (the map's grid)".to_string(),
             }
             .into());
         }

@@ -98,6 +98,8 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
     )?;
     let out = top.dir().to_path_buf();
     let mut ports = Vec::new();
+    // Every sub-folder stays locked until the job's own manifest is written.
+    let mut held: Vec<RunSet> = Vec::new();
     for (file, text) in EMBEDDED {
         let case = Case::from_toml(text).with_context(|| format!("embedded case {file}"))?;
         let set = RunSet::open(
@@ -129,7 +131,8 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             .zip(result.points.iter().cloned())
             .collect();
         let table = write_sweep(&case, &points, &[], None, &dir)?;
-        set.finish()?;
+        set.complete()?;
+        held.push(set);
         sweep_report(&case, &result.points, &table, &dir);
         let rows: Vec<_> = result
             .points
@@ -141,6 +144,7 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
         let system = port_system(&model, &case)?;
         let frf = frf_sweep(&system, &model, model.spring.as_ref(), Some(&damper))?;
         let summary = frf_set(
+            &mut held,
             &out.join(format!("frf-{}", case.name)),
             existing,
             &frf,
@@ -190,6 +194,7 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
                 let map = parse_map(text, source, &system, which)?;
                 let f = frf_sweep(&system, &model, model.spring.as_ref(), Some(&map))?;
                 let s = frf_set(
+                    &mut held,
                     &out.join(format!("frf-{}-{tag}", case.name)),
                     existing,
                     &f,
@@ -223,12 +228,13 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
     plot(&out, &runs)?;
     write_atomic(&out.join("report.md"), report(&model, &ports).as_bytes())?;
     top.finish()?;
-    println!("wrote {}/report.md", out.display());
+    crate::say!("wrote {}/report.md", out.display());
     Ok(())
 }
 
 /// Writes one FRF of the default job as its own set (so `frf-<port>/` reads as `frf` wrote it).
 fn frf_set(
+    held: &mut Vec<RunSet>,
     dir: &Path,
     existing: Existing,
     frf: &FrfSweep,
@@ -243,7 +249,8 @@ fn frf_set(
         existing,
     )?;
     let summary = frf_out::write(set.dir(), frf, force_amplitude_n, modes)?;
-    set.finish()?;
+    set.complete()?;
+    held.push(set);
     Ok(summary)
 }
 

@@ -114,13 +114,22 @@ pub fn sweep_points(
                 }
             }
             let summary = solved.and_then(|s| {
-                on_point(i, &s)?;
+                on_point(i, &s).map_err(|e| e.context(PointNotWritten))?;
                 Ok(s.summary)
             });
             summary.with_context(|| format!("sweep point v = {v} m/s"))
         })
         .collect();
     overall.finish();
+    // A point that was solved but could not be written (a full disk) fails the whole sweep: its
+    // table would silently lack a row the case asked for.
+    if let Some(e) = results
+        .iter()
+        .filter_map(|r| r.as_ref().err())
+        .find(|e| e.downcast_ref::<PointNotWritten>().is_some())
+    {
+        anyhow::bail!("{e:#}");
+    }
     let mut out = SweepResult {
         points: Vec::new(),
         indices: Vec::new(),
@@ -136,6 +145,19 @@ pub fn sweep_points(
         }
     }
     Ok(out)
+}
+
+/// Marks a point whose files could not be written, as against one whose solve failed.
+#[derive(Debug)]
+struct PointNotWritten;
+
+impl std::fmt::Display for PointNotWritten {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "its files could not be written; the sweep stops (no table, no manifest)"
+        )
+    }
 }
 
 fn console_is_terminal() -> bool {
@@ -173,6 +195,10 @@ pub struct PointFile {
     /// With `--verify`: its ratio and the study (null inside when a coarser mesh gave no answer).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_verification: Option<(f64, Option<solver::verification::Verification>)>,
+    /// SHA-256 of the point's other files (fields, walls, profile) as written with this summary:
+    /// `--resume` keeps the point only when they are still these.
+    #[serde(default)]
+    pub files_sha256: std::collections::BTreeMap<String, String>,
 }
 
 /// The key of a sweep point: what its solution depends on. The case text is parsed and written
@@ -208,18 +234,32 @@ pub fn write_point(
     density_kg_m3: f64,
 ) -> anyhow::Result<()> {
     let (fields, summary) = point_files(i);
-    write_fields(&out.join(fields), solved, density_kg_m3)?;
+    // The summary goes first and comes back last: a kill in between leaves no summary that
+    // could vouch for new fields (or old fields for a new summary).
+    match std::fs::remove_file(out.join(&summary)) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(anyhow::Error::new(e).context(format!("removing {summary}"))),
+    }
+    write_fields(&out.join(&fields), solved, density_kg_m3)?;
     crate::output::write_profile(
         &out.join(format!("profile-{i:02}.csv")),
         solved,
         density_kg_m3,
     )?;
+    let mut files_sha256 = std::collections::BTreeMap::new();
+    for f in all_point_files(i).iter().filter(|f| **f != summary) {
+        let (sha, _) = crate::output::run_set::hash_file(&out.join(f))
+            .with_context(|| format!("hashing {f}"))?;
+        files_sha256.insert(f.clone(), sha);
+    }
     write_json(
         &out.join(summary),
         &PointFile {
             summary: solved.summary.clone(),
             point_sha256: key.to_string(),
             damping_verification: None,
+            files_sha256,
         },
     )
 }
@@ -433,7 +473,13 @@ fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
             let summary = point_files(i).1;
             let text = std::fs::read_to_string(set.dir().join(&summary)).ok()?;
             let point: PointFile = serde_json::from_str(&text).ok()?;
-            (point.point_sha256 == *key).then_some(point)
+            // The files must be the ones written with this summary, byte for byte.
+            let whole = point.files_sha256.len() == 3
+                && point.files_sha256.iter().all(|(f, sha)| {
+                    crate::output::run_set::hash_file(&set.dir().join(f))
+                        .is_ok_and(|(now, _)| now == *sha)
+                });
+            (whole && point.point_sha256 == *key).then_some(point)
         })
         .collect()
 }
@@ -487,12 +533,10 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
     for (v, e) in &result.failed {
         eprintln!("error: sweep point v = {v} m/s produced no solution and is not in damping.csv (listed in damping.json): {e:#}");
     }
-    for (&i, s) in result.indices.iter().zip(&result.points) {
-        kept[i] = Some(PointFile {
-            summary: s.clone(),
-            point_sha256: keys[i].clone(),
-            damping_verification: None,
-        });
+    for &i in &result.indices {
+        // The point as written, with the hashes of its files.
+        let text = std::fs::read_to_string(out.join(point_files(i).1))?;
+        kept[i] = Some(serde_json::from_str(&text)?);
     }
     let points: Vec<(usize, Summary)> = kept
         .iter()
@@ -564,7 +608,7 @@ fn result_iterations(json: &table::DampingJson) -> usize {
 
 /// Prints the table and flags unconverged points and a bore y+ outside the model's valid range.
 pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &Path) {
-    println!(
+    crate::say!(
         "{}: {}, {} ends ({}), {} cells",
         json.name,
         json.model,
@@ -572,9 +616,15 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
         case.flow.ends.description(),
         json.cells
     );
-    println!(
+    crate::say!(
         "{:>12} {:>12} {:>12} {:>12} {:>11} {:>12} {:>9}",
-        "v [m/s]", "dp_in [Pa]", "dp_out [Pa]", "dp_tot [Pa]", "F_z [N]", "c [N s/m]", "converged"
+        "v [m/s]",
+        "dp_in [Pa]",
+        "dp_out [Pa]",
+        "dp_tot [Pa]",
+        "F_z [N]",
+        "c [N s/m]",
+        "converged"
     );
     for (s, row) in points.iter().zip(&json.rows) {
         let gci = match &row.damping_verification {
@@ -585,7 +635,7 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
                 None => format!("  GCI(c) - ({:?})", v.convergence),
             },
         };
-        println!(
+        crate::say!(
             "{:>12.5} {:>12.4e} {:>12.4e} {:>12.4e} {:>11.4e} {:>12.4e} {:>9}{gci}",
             s.velocity_m_s,
             s.dp_inlet_pa,
@@ -597,15 +647,15 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
         );
     }
     if json.fit_rows == 0 {
-        println!("force law F = c_lin v + c_quad v|v|: not fitted (it needs converged rows at two distinct speeds)");
+        crate::say!("force law F = c_lin v + c_quad v|v|: not fitted (it needs converged rows at two distinct speeds)");
     } else {
-        println!(
+        crate::say!(
             "force law F = c_lin v + c_quad v|v|: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
             json.c_lin_n_s_m, json.c_quad_n_s2_m2, json.r_squared, json.fit_rows
         );
     }
     if let Some(p) = &json.port {
-        println!(
+        crate::say!(
             "port for the absorber dynamics: D = {} m, d = {} m, equivalent length int A_d/A dz = {:.6} m, \
              area ratio (D/d)^2 = {:.4}, port fluid mass rho A_d L_eq = {:.5} kg (in damping.json)",
             p.hydraulic.reservoir_diameter_m,
@@ -630,7 +680,7 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
             eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
         }
     }
-    println!(
+    crate::say!(
         "wrote {}/damping.csv, damping.json, sweep.pvd, *.svg",
         out.display()
     );

@@ -23,11 +23,11 @@ pub fn run(quick: bool, out: &Path, existing: Existing) -> anyhow::Result<bool> 
     )?;
     let out = set.dir().to_path_buf();
     let report = validate::run(quick, true)?;
-    print!("{}", report.table());
+    crate::say_inline!("{}", report.table());
     for n in &report.notes {
-        println!("note: {n}");
+        crate::say!("note: {n}");
     }
-    println!("{:.1} s", report.wall_seconds);
+    crate::say!("{:.1} s", report.wall_seconds);
     write_json(&out.join("validation.json"), &report)?;
     set.finish()?;
     Ok(report.passed())
@@ -94,8 +94,8 @@ pub fn battery(
             row
         })
         .collect();
-    print!("{}", battery::table(&rows));
-    println!("{:.1} s", start.elapsed().as_secs_f64());
+    crate::say_inline!("{}", battery::table(&rows));
+    crate::say!("{:.1} s", start.elapsed().as_secs_f64());
     #[derive(serde::Serialize)]
     struct BatteryJson<'a> {
         seed: u64,

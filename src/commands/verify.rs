@@ -268,6 +268,6 @@ pub fn run(
     let report = verify(&case, v, ratio)?;
     output::write_json(&set.dir().join("verify.json"), &report)?;
     set.finish()?;
-    print!("{}", table(&report));
+    crate::say_inline!("{}", table(&report));
     Ok(())
 }

@@ -67,6 +67,16 @@ pub enum OutputError {
         what: String,
         hint: &'static str,
     },
+    /// The output folder holds one of the run's inputs.
+    #[error(
+        "--out = {dir}: holds the input {key} = {input}, which this run would replace; give \
+         another --out"
+    )]
+    HoldsInput {
+        dir: String,
+        key: String,
+        input: String,
+    },
     /// A set a command reads is incomplete, mixed or damaged.
     #[error("{key} = {path}: {problem}")]
     BrokenSet {
@@ -143,7 +153,7 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 /// SHA-256 of a file's contents, and its size.
-fn hash_file(path: &Path) -> std::io::Result<(String, u64)> {
+pub(crate) fn hash_file(path: &Path) -> std::io::Result<(String, u64)> {
     let mut hasher = Sha256::new();
     let mut file = File::open(path)?;
     let bytes = std::io::copy(&mut file, &mut hasher)?;
@@ -206,20 +216,33 @@ impl RunSet {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(not_writable(e)),
         }
-        remove_temporaries(&canonical);
         let manifest = read_manifest(&canonical);
-        let mut previous = read_journal(&canonical);
+        let journal = read_journal(&canonical);
+        let has_journal = canonical.join(JOURNAL).exists();
+        let mut previous = journal;
         if let Some(Ok(m)) = &manifest {
             previous.extend(m.files.iter().map(|f| f.name.clone()));
         }
-        let legacy: Vec<&str> = LEGACY_NAMES
-            .iter()
-            .copied()
-            .filter(|n| canonical.join(n).is_file())
-            .collect();
+        // A run of a portdamp before manifests left no list of its files: its known names count,
+        // but only where no manifest or journal says what the earlier run wrote (a user's own
+        // report.md beside a listed run is theirs).
+        let legacy: Vec<&str> = if manifest.is_none() && !has_journal {
+            LEGACY_NAMES
+                .iter()
+                .copied()
+                .filter(|n| canonical.join(n).is_file())
+                .collect()
+        } else {
+            Vec::new()
+        };
         previous.extend(legacy.iter().map(|n| n.to_string()));
         previous.retain(|n| safe_name(n));
         let earlier = manifest.is_some() || !previous.is_empty();
+        // --resume continues a sweep; any other earlier run is refused as without it.
+        let existing = match (&manifest, existing) {
+            (Some(Ok(m)), Existing::Resume) if m.command != command => Existing::Refuse,
+            _ => existing,
+        };
         if earlier && existing == Existing::Refuse {
             let what = match &manifest {
                 Some(Ok(m)) => format!(
@@ -237,13 +260,16 @@ impl RunSet {
             return Err(OutputError::EarlierRun {
                 dir: shown(dir),
                 what,
-                hint: if command == "sweep" {
-                    " (or --resume to keep the points already solved)"
-                } else {
-                    ""
+                hint: match &manifest {
+                    Some(Ok(m)) if m.command != "sweep" && command == "sweep" => {
+                        " (--resume continues only a sweep)"
+                    }
+                    _ if command == "sweep" => " (or --resume to keep the points already solved)",
+                    _ => "",
                 },
             });
         }
+        remove_temporaries(&canonical, &previous);
         // From here the folder holds no complete set until this run finishes.
         let journal_text: String = previous.iter().map(|n| format!("{n}\n")).collect();
         let io = |e: std::io::Error| not_writable(e);
@@ -300,6 +326,12 @@ impl RunSet {
     /// Writes the manifest: removes the earlier run's files this run did not write or adopt,
     /// hashes every file of the run and writes `manifest.json` last.
     pub fn finish(self) -> anyhow::Result<Manifest> {
+        self.complete()
+    }
+
+    /// [`RunSet::finish`] that keeps the set open and its folder locked: a sub-folder of a larger
+    /// job (`run`) stays its job's until the job's own manifest is written.
+    pub fn complete(&self) -> anyhow::Result<Manifest> {
         let files = {
             let open = OPEN.lock().expect("set registry");
             let r = open
@@ -349,7 +381,7 @@ pub fn abandon_open_sets() {
     // try_lock: the interrupted thread may hold the registry; its folders are cleaned next run.
     if let Ok(open) = OPEN.try_lock() {
         for r in open.iter() {
-            remove_temporaries(&r.dir);
+            remove_temporaries(&r.dir, &r.files);
         }
     }
 }
@@ -428,20 +460,43 @@ pub(crate) fn is_temporary(name: &str) -> bool {
     name.starts_with('.') && name.contains(".tmp-")
 }
 
-/// Removes the temporary files a killed writer left in `dir` and its sub-folders.
-fn remove_temporaries(dir: &Path) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in entries.flatten() {
-        let path = e.path();
-        let Ok(kind) = e.file_type() else { continue };
-        if kind.is_dir() {
-            remove_temporaries(&path);
-        } else if is_temporary(&e.file_name().to_string_lossy()) {
-            let _ = std::fs::remove_file(&path);
+/// Removes the temporary files a killed writer left in `dir` and in the sub-folders the earlier
+/// run's files lie in (`previous`), skipping any sub-folder another run holds locked (a set of its
+/// own being written now). No other folder is walked: `--out .` must not sweep a home directory.
+fn remove_temporaries(dir: &Path, previous: &BTreeSet<String>) {
+    let mut dirs: BTreeSet<PathBuf> = BTreeSet::from([dir.to_path_buf()]);
+    for name in previous {
+        let mut p = dir.join(name);
+        while let Some(parent) = p.parent().map(Path::to_path_buf) {
+            if !parent.starts_with(dir) || parent == dir {
+                break;
+            }
+            dirs.insert(parent.clone());
+            p = parent;
         }
     }
+    for d in dirs {
+        if d != dir && locked_by_another(&d) {
+            continue;
+        }
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            if e.file_type().is_ok_and(|k| k.is_file())
+                && is_temporary(&e.file_name().to_string_lossy())
+            {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
+/// True when `dir`'s lock is held by another open file (another run, or a set of this process).
+fn locked_by_another(dir: &Path) -> bool {
+    File::open(dir.join(LOCK))
+        .map(|f| matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock)))
+        .unwrap_or(false)
 }
 
 /// Checks that `file` (read under `key`) belongs to a complete set: the manifest of its folder
@@ -477,7 +532,10 @@ pub fn check_member(key: &str, file: &Path) -> Result<Option<Manifest>, OutputEr
                     "a portdamp run is writing its folder now; wait for it to finish".to_string(),
                 ));
             }
+            // A folder a portdamp run wrote (its lock or journal, or the names a run leaves)
+            // must have its manifest; only a table alone elsewhere is hand-made.
             if dir.join(JOURNAL).exists()
+                || dir.join(LOCK).exists()
                 || LEGACY_NAMES
                     .iter()
                     .any(|n| *n != name && dir.join(n).is_file())
@@ -499,11 +557,49 @@ pub fn check_member(key: &str, file: &Path) -> Result<Option<Manifest>, OutputEr
             manifest.command, manifest.case_name
         )));
     };
-    let (sha256, _) = hash_file(file).map_err(|e| broken(format!("cannot read it ({e})")))?;
-    if sha256 != entry.sha256 {
-        return Err(broken(format!(
-            "changed since its run wrote it (SHA-256 differs from {MANIFEST}); run it again"
-        )));
+    // The whole set, not only the file named: a reader also reads its neighbours (damping.json
+    // beside damping.csv), and a set with any file changed or gone is not the run's.
+    let _ = entry;
+    for f in &manifest.files {
+        let changed = match hash_file(&dir.join(&f.name)) {
+            Ok((sha256, _)) => sha256 != f.sha256,
+            Err(_) => true,
+        };
+        if changed {
+            return Err(broken(format!(
+                "its set has changed since its run wrote it ({} differs from {MANIFEST} or is \
+                 gone); run it again",
+                f.name
+            )));
+        }
     }
     Ok(Some(manifest))
+}
+
+/// Refuses an `--out` that holds an input of the run (`key` = `input`): opening the set would
+/// remove (`--force`) or lock the files the run is about to read.
+pub fn refuse_input_inside(out: &Path, key: &str, input: &Path) -> Result<(), OutputError> {
+    let (Ok(out_dir), Some(Ok(input_dir))) = (
+        out.canonicalize(),
+        input
+            .parent()
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
+            .map(Path::canonicalize),
+    ) else {
+        return Ok(());
+    };
+    if input_dir.starts_with(&out_dir) {
+        return Err(OutputError::HoldsInput {
+            dir: shown(out),
+            key: key.to_string(),
+            input: input.display().to_string(),
+        });
+    }
+    Ok(())
 }
