@@ -277,20 +277,14 @@ fn default_job_writes_both_ports_and_the_report() {
         "README's oscillating-flow notch shifts are not {ss:.1} % and {sc:.1} %"
     );
     // Each sub-folder is a set of its own, and the run's manifest lists every file below it.
-    let top: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    let names: Vec<&str> = top["files"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["name"].as_str().unwrap())
-        .collect();
+    let (complete, names) = common::manifest_names(&out);
+    assert!(complete);
     for f in [
         "sudden/manifest.json",
         "frf-conical/manifest.json",
         "report.md",
     ] {
-        assert!(names.contains(&f), "manifest.json lacks {f}");
+        assert!(names.iter().any(|n| n == f), "manifest.json lacks {f}");
     }
     for f in [
         "sudden/damping.csv",

@@ -145,22 +145,18 @@ fn oscillate_writes_the_history_the_summary_the_loop_and_the_phases() {
     ]);
     assert_eq!(code, 0, "{err}");
     // The folder is a complete set: its manifest lists the phase fields under phases/.
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    assert_eq!(manifest["complete"], true);
-    let listed: Vec<&str> = manifest["files"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["name"].as_str().unwrap())
-        .collect();
+    let (complete, listed) = common::manifest_names(&out);
+    assert!(complete);
     for f in [
         "oscillate.json",
         "history.csv",
         "phases.pvd",
         "phases/fields-00.vtu",
     ] {
-        assert!(listed.contains(&f), "manifest lacks {f}: {listed:?}");
+        assert!(
+            listed.iter().any(|n| n == f),
+            "manifest lacks {f}: {listed:?}"
+        );
     }
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     let head: Vec<&str> = history.lines().next().unwrap().split(',').collect();

@@ -34,6 +34,15 @@ fn sweep_case(i: usize, n: usize, radial: usize) -> String {
     ) + &format!("[mesh]\nradial_cells = {radial}\n")
 }
 
+/// A sweep of `case` into `out` with `extra` flags that must succeed; its stderr.
+fn sweep_ok(case: &Path, out: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["sweep", s(case), "--quiet", "--out", s(out)];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    stderr(&o)
+}
+
 fn run(args: &[&str]) -> Output {
     Command::new(BIN).args(args).output().expect("run portdamp")
 }
@@ -50,6 +59,19 @@ fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// No temporary file of an atomic write is left anywhere under `dir`.
+fn assert_no_temporaries(dir: &Path) {
+    let temporaries: Vec<String> = all_files(dir)
+        .into_iter()
+        .filter(|f| f.contains(".tmp-"))
+        .collect();
+    assert!(
+        temporaries.is_empty(),
+        "left in {}: {temporaries:?}",
+        dir.display()
+    );
 }
 
 /// Every file under `dir`, relative, `/`-separated, hidden ones included.
@@ -235,9 +257,7 @@ fn a_killed_sweep_resumes_with_its_points_untouched_and_the_clean_table() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
     // ...and --resume keeps the whole points, byte for byte and file for file.
-    let o = run(&["sweep", s(&case), "--quiet", "--resume", "--out", s(&out)]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let e = stderr(&o);
+    let e = sweep_ok(&case, &out, &["--resume"]);
     assert!(
         e.contains(&format!(
             "resume: {} of 6 point(s) kept from the earlier run, {} to solve",
@@ -346,11 +366,7 @@ fn a_full_disk_leaves_no_manifest_and_no_temporary_files() {
         );
         assert!(stderr(&o).contains("writing"), "{}", stderr(&o));
         assert!(!out.join("manifest.json").exists(), "{tag}: no manifest");
-        let temporaries: Vec<String> = all_files(&out)
-            .into_iter()
-            .filter(|f| f.contains(".tmp-"))
-            .collect();
-        assert!(temporaries.is_empty(), "{tag}: {temporaries:?}");
+        assert_no_temporaries(&out);
         // A reader refuses what it left.
         if out.join("damping.csv").exists() {
             let model = format!("{}/cases/fig-c3.toml", env!("CARGO_MANIFEST_DIR"));
@@ -400,8 +416,7 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
     let text = sweep_case(i, 4, 8);
     let case = write_case(&dir, "case.toml", &text);
     let out = dir.join("sweep");
-    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&case, &out, &[]);
     // The equivalent length in closed form from the case file: each cone of mouth radius R and
     // half angle theta over the bore radius r holds r L_c / R of bore, L_c = (R - r) / tan theta.
     let t: toml::Table = text.parse().unwrap();
@@ -582,13 +597,8 @@ fn an_interrupted_sweep_leaves_no_temporaries_and_resumes() {
     // the last.
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert!(!out.join("manifest.json").exists());
-    let temporaries: Vec<String> = all_files(&out)
-        .into_iter()
-        .filter(|f| f.contains(".tmp-"))
-        .collect();
-    assert!(temporaries.is_empty(), "{temporaries:?}");
-    let o = run(&["sweep", s(&case), "--quiet", "--resume", "--out", s(&out)]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_no_temporaries(&out);
+    sweep_ok(&case, &out, &["--resume"]);
     assert_complete_set(&out, &case);
 }
 
@@ -618,8 +628,7 @@ fn readers_check_the_whole_set_and_resume_checks_each_points_files() {
     let dir = common::scratch("sets", "whole");
     let case = write_case(&dir, "case.toml", &sweep_case(3, 4, 8));
     let out = dir.join("out");
-    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&case, &out, &[]);
     let bare = model_without_port(&dir);
     let copy = |tag: &str| -> PathBuf {
         let to = dir.join(tag);

@@ -24,3 +24,16 @@ pub fn scratch(suite: &str, tag: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The file names `manifest.json` of the set in `dir` lists, and whether it says complete.
+pub fn manifest_names(dir: &std::path::Path) -> (bool, Vec<String>) {
+    let text = std::fs::read_to_string(dir.join("manifest.json")).expect("manifest.json");
+    let m: serde_json::Value = serde_json::from_str(&text).expect("manifest JSON");
+    let names = m["files"]
+        .as_array()
+        .expect("files")
+        .iter()
+        .map(|f| f["name"].as_str().expect("name").to_string())
+        .collect();
+    (m["complete"] == true, names)
+}
