@@ -94,6 +94,26 @@ impl FrfCase {
     ) -> anyhow::Result<FrfCase> {
         let mut value: toml::Table =
             toml::from_str(text).map_err(|e| crate::case::toml_error("model file", text, &e))?;
+        // serde would list only the required tables as expected; name them all.
+        const TABLES: [&str; 6] = [
+            "model",
+            "frequency",
+            "hydraulic",
+            "spring",
+            "damping",
+            "plot",
+        ];
+        if let Some(k) = value.keys().find(|k| !TABLES.contains(&k.as_str())) {
+            return Err(CaseError {
+                key: k.clone(),
+                value: "(given)".to_string(),
+                allowed: format!(
+                    "is not a table of a model file (its tables: [{}])",
+                    TABLES.join("], [")
+                ),
+            }
+            .into());
+        }
         let take = |v: &mut toml::Table, k: &str| v.remove(k);
         let hydraulic: Option<HydraulicPort> = take(&mut value, "hydraulic")
             .map(|v| v.try_into().map_err(|e| invalid_section("[hydraulic]", e)))

@@ -136,7 +136,7 @@ fn bad_model_input_exits_2() {
         (
             "unknown table",
             format!("{b3}\n[sprung]\ntable = 1\n"),
-            "unknown field",
+            "sprung = (given): is not a table of a model file",
         ),
     ];
     for (tag, text, needle) in &cases {

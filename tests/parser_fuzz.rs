@@ -189,3 +189,24 @@ fn a_control_character_in_the_name_is_refused() {
         .unwrap();
     assert_eq!(c.key, "name");
 }
+
+#[test]
+fn an_unknown_model_table_is_named_with_every_table_allowed() {
+    let text = shipped("fig-a3.toml") + "\n[plots]\ndamping_values_n_s_m = [0.1]\n";
+    let e = FrfCase::from_toml(&text, Path::new(".")).unwrap_err();
+    let c = e
+        .chain()
+        .find_map(|c| c.downcast_ref::<CaseError>())
+        .unwrap();
+    assert_eq!(c.key, "plots");
+    for table in [
+        "[model]",
+        "[frequency]",
+        "[hydraulic]",
+        "[spring]",
+        "[damping]",
+        "[plot]",
+    ] {
+        assert!(c.allowed.contains(table), "{c}");
+    }
+}
