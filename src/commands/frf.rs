@@ -348,17 +348,8 @@ pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> any
             run_set::check_member(key, p)?;
         }
     }
-    // The port record beside the table is read too: it must be of the same complete set.
-    if let Some(csv) = damping {
-        let json = csv
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."))
-            .join("damping.json");
-        if json.exists() {
-            run_set::check_member("--damping", &json)?;
-        }
-    }
+    // check_member verified the whole set, so the damping.json the port is read from below is
+    // the table's own.
     let port = recorded_port(inputs)?;
     let case = FrfCase::read_with_port(model, port.as_ref().map(|p| p.0))?;
     if let (Some((p, source)), true) = (&port, case.port_from_inputs) {

@@ -54,15 +54,7 @@ pub fn sweep_points(
     on_point: &(dyn Fn(usize, &Solved) -> anyhow::Result<()> + Sync),
 ) -> anyhow::Result<SweepResult> {
     let velocities: Vec<f64> = indices.iter().map(|&i| case.flow.velocities[i]).collect();
-    if case.flow.velocities.is_empty() {
-        return Err(CaseError {
-            key: "flow.velocities".to_string(),
-            value: "[]".to_string(),
-            allowed: "a sweep needs a non-empty, increasing list of non-zero velocities in m/s"
-                .to_string(),
-        }
-        .into());
-    }
+    check_velocities(case)?;
     // Points run in parallel with rayon; each linear solve stays on its own thread.
     solver::linear::use_single_thread();
     let bars = MultiProgress::with_draw_target(if quiet {
@@ -145,6 +137,19 @@ pub fn sweep_points(
         }
     }
     Ok(out)
+}
+
+/// A sweep needs at least one velocity.
+fn check_velocities(case: &Case) -> Result<(), CaseError> {
+    if case.flow.velocities.is_empty() {
+        return Err(CaseError {
+            key: "flow.velocities".to_string(),
+            value: "[]".to_string(),
+            allowed: "a sweep needs a non-empty, increasing list of non-zero velocities in m/s"
+                .to_string(),
+        });
+    }
+    Ok(())
 }
 
 /// Marks a point whose files could not be written, as against one whose solve failed.
@@ -492,9 +497,7 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
     if let Some(ratio) = options.verify {
         verify::mesh_family(&case, ratio)?;
     }
-    if case.flow.velocities.is_empty() {
-        return Err(sweep(&case, true).err().expect("an empty sweep is refused"));
-    }
+    check_velocities(&case)?;
     crate::estimate::announce(&case, case.flow.velocities.len())?;
     let set = RunSet::open(out, "sweep", &case.name, text.as_bytes(), options.existing)?;
     let out = set.dir().to_path_buf();

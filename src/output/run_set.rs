@@ -551,15 +551,14 @@ pub fn check_member(key: &str, file: &Path) -> Result<Option<Manifest>, OutputEr
     if !manifest.complete {
         return Err(broken(format!("{MANIFEST} marks its run incomplete")));
     }
-    let Some(entry) = manifest.file(&name) else {
+    if manifest.file(&name).is_none() {
         return Err(broken(format!(
             "not a file of the run in its folder ({MANIFEST} of {} {:?} does not list it)",
             manifest.command, manifest.case_name
         )));
-    };
+    }
     // The whole set, not only the file named: a reader also reads its neighbours (damping.json
     // beside damping.csv), and a set with any file changed or gone is not the run's.
-    let _ = entry;
     for f in &manifest.files {
         let changed = match hash_file(&dir.join(&f.name)) {
             Ok((sha256, _)) => sha256 != f.sha256,
