@@ -8,7 +8,9 @@ seconds and the time ratios, as a markdown table.
 Time to the answer, the same rule for both codes: the wall time at the first iteration after which
 the inlet pressure stays within 0.5 % of its final value (simpleFoam: ExecutionTime from its log and
 the areaAverage(inlet) function object; portdamp: history.csv). portdamp's time to its own stop
-(all residuals < 1e-6, or settled integrals) is printed too, with the ratio against it.
+(all residuals < 1e-6, the integrals' extrapolated remaining change below 1e-3, or settled
+integrals) is printed too, as the wall time of the whole `portdamp solve` process (mesh, solve and
+the files written), with the ratio of simpleFoam's time to the answer against it.
 simpleFoam's p holds 2/3 k; its plane total pressures here subtract the flux-weighted 2/3 k, as
 portdamp's do.
 
@@ -112,7 +114,7 @@ def main():
                             1000.0, a.reuse_openfoam)
             rows.append((tag, s, pd_wall, of, v))
     print("| case | dp_total pd [Pa] | dp_total OF [Pa] | diff | F_z pd [N] | F_z OF [N] | diff | c pd [N s/m] "
-          "| to answer: its pd / OF | s pd / OF | ratio | pd to own stop: its, s | ratio |")
+          "| to answer: its pd / OF | s pd / OF | ratio | pd to own stop: its, process s | ratio |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for tag, s, pd_wall, of, v in rows:
         d1 = s["dp_total_pa"] / of["dp_total_pa"] - 1
@@ -122,7 +124,7 @@ def main():
               f"| {s['iterations_to_answer']} / {of['iterations_to_answer']} "
               f"| {s['seconds_to_answer']:.2f} / {of['seconds_to_answer']:.2f} "
               f"| {of['seconds_to_answer']/s['seconds_to_answer']:.1f} "
-              f"| {s['iterations']}, {s['wall_seconds']:.2f} | {of['seconds_to_answer']/s['wall_seconds']:.1f} |")
+              f"| {s['iterations']}, {pd_wall:.2f} | {of['seconds_to_answer']/pd_wall:.1f} |")
 
 if __name__ == "__main__":
     main()

@@ -36,10 +36,21 @@ pub struct Summary {
     pub max_non_orthogonality_deg: f64,
     /// SIMPLE iterations run.
     pub iterations: usize,
-    /// True when the solve converged: by residuals, or with the integrals settled on a plateau.
+    /// True when the solve converged: by residuals, extrapolated, with the integrals settled on
+    /// a plateau, or time-averaged.
     pub converged: bool,
-    /// How it converged: "residuals", "integrals" (continuity on a plateau) or "not-converged".
+    /// How it converged: "residuals", "integrals" (continuity on a plateau), "extrapolated"
+    /// (the integrals' remaining change estimated below the tolerance), "time-averaged" or
+    /// "not-converged".
     pub convergence: solver::monitor::Convergence,
+    /// The steady loop's contraction per iteration at its last iteration: the slowest of the
+    /// residuals' and the integrals' (see docs/method.md, Convergence).
+    #[serde(default)]
+    pub convergence_rate: Option<f64>,
+    /// Estimated change still to come of dp_total and force_z, the larger relative to its
+    /// magnitude, extrapolated from that rate; absent when the loop was not converging.
+    #[serde(default)]
+    pub estimated_remaining_change: Option<f64>,
     /// Relative variation of dp_total and force_z over the last settling window (sampled every
     /// iteration, so no limit cycle passes as settled).
     pub integral_variation: Option<f64>,
@@ -353,6 +364,8 @@ fn summarise(
         iterations: sol.history.len(),
         converged: sol.converged,
         convergence: sol.convergence,
+        convergence_rate: sol.approach.map(|a| a.rate),
+        estimated_remaining_change: sol.approach.and_then(|a| a.remaining),
         integral_variation: sol.integral_variation,
         fallbacks: sol.fallbacks.clone(),
         dp_total_amplitude_pa: sol.time_average.as_ref().map(|t| t.dp_total_pa.amplitude()),

@@ -153,7 +153,7 @@ fn plain_sudden(ends: &str) -> String {
 
 #[test]
 fn reverse_flow_through_a_plain_sudden_port_converges_with_both_ends() {
-    // Steady answers (by residuals or settled integrals), losses along the flow (negative
+    // Steady answers (by residuals, extrapolated or settled integrals), losses along the flow (negative
     // dp_total and force on the +z axis for flow along -z), positive damping, mass balanced.
     for ends in ["open", "closed"] {
         let case = Case::from_toml(&plain_sudden(ends)).unwrap();
@@ -161,7 +161,7 @@ fn reverse_flow_through_a_plain_sudden_port_converges_with_both_ends() {
         assert!(
             matches!(
                 s.convergence,
-                Convergence::Residuals | Convergence::Integrals
+                Convergence::Residuals | Convergence::Extrapolated | Convergence::Integrals
             ),
             "{ends}: {:?} after {}",
             s.convergence,

@@ -85,10 +85,13 @@ fn the_two_layer_k_epsilon_gives_the_smooth_pipe_friction_with_a_resolved_wall()
     case.mesh.radial_cells = 16;
     let u = case.flow.velocity.unwrap();
     let s = pipeline::solve(&case, u, |_| {}).unwrap();
-    assert_eq!(
-        s.summary.convergence,
-        solver::monitor::Convergence::Residuals,
-        "a developed pipe has a steady answer the residuals reach"
+    assert!(
+        matches!(
+            s.summary.convergence,
+            solver::monitor::Convergence::Residuals | solver::monitor::Convergence::Extrapolated
+        ),
+        "a developed pipe has a steady answer the iteration converges to: {:?}",
+        s.summary.convergence
     );
     let f = friction_factor(&s, u, 60.0 * D).unwrap();
     let reference = colebrook_smooth(re);

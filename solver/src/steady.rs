@@ -13,7 +13,7 @@
 
 use crate::error::SolverError;
 use crate::flow::{Flow, Residuals};
-use crate::monitor::{Convergence, IntegralMonitor, Sample};
+use crate::monitor::{Approach, Convergence, IntegralMonitor, Sample};
 use crate::simple::SimpleSolver;
 use crate::stop::{StopCriterion, Trend, Watch};
 use crate::transient::{TimeAverage, TimeControls};
@@ -36,6 +36,9 @@ pub struct Solution {
     pub convergence: Convergence,
     /// Relative variation of dp_total and port force over the last settling window, if measured.
     pub integral_variation: Option<f64>,
+    /// The rate of approach and estimated remaining change of the integrals at the last
+    /// iteration of the steady loop, if measured.
+    pub approach: Option<Approach>,
     /// The algorithm switches, in order (empty when SIMPLEC answered).
     pub fallbacks: Vec<Fallback>,
     /// The time statistics when the answer is (or was sought as) a time average.
@@ -118,6 +121,8 @@ struct Record {
     history: Vec<Residuals>,
     samples: Vec<Sample>,
     monitor: IntegralMonitor,
+    /// The approach at the last recorded iteration.
+    approach: Option<Approach>,
     start: std::time::Instant,
 }
 
@@ -154,6 +159,7 @@ impl SimpleSolver {
             history: Vec::new(),
             samples: Vec::new(),
             monitor: IntegralMonitor::new(1, stop.settle_window, stop.integral_tolerance),
+            approach: None,
             start: std::time::Instant::now(),
         };
         let mut best = self.snapshot(0, &flow);
@@ -244,6 +250,7 @@ impl SimpleSolver {
             converged: convergence != Convergence::NotConverged,
             convergence,
             integral_variation: record.monitor.variation(),
+            approach: record.approach,
             fallbacks,
             time_average,
             time_series,
@@ -267,7 +274,7 @@ impl SimpleSolver {
                 Ok(r) => r,
                 Err(e) => return PhaseEnd::Diverging(it, e.to_string()),
             };
-            if let Some(end) = self.record(flow, &r, stop, record, observe) {
+            if let Some(end) = self.record(flow, &r, stop, record, observe, true) {
                 return end;
             }
             match watch.observe(&r, record.last_dp_total()) {
@@ -307,7 +314,7 @@ impl SimpleSolver {
             let inertia = Inertia::PseudoTime { courant };
             let trend = match self.iterate(flow, it, inertia, relax_turbulence) {
                 Ok(r) => {
-                    if let Some(end) = self.record(flow, &r, stop, record, observe) {
+                    if let Some(end) = self.record(flow, &r, stop, record, observe, false) {
                         return end;
                     }
                     let trend = watch.observe(&r, record.last_dp_total());
@@ -344,6 +351,11 @@ impl SimpleSolver {
     }
 
     /// Records iteration `r` (residuals, the integrals' sample); `Some` when `stop` is met.
+    /// `extrapolate` allows the extrapolated stop: only a stationary iteration (SIMPLEC at fixed
+    /// relaxation, once the turbulence relaxation's ramp is behind the rate window) contracts at
+    /// a steady rate; pseudo-time steps that grow with the residuals' fall do not, and on a
+    /// battery port (b17-37 reversed, open) they approached a state 2e-3 from the mean of the
+    /// unsteady flow the time loop then found.
     fn record(
         &self,
         flow: &Flow,
@@ -351,6 +363,7 @@ impl SimpleSolver {
         stop: &StopCriterion,
         record: &mut Record,
         observe: &mut impl FnMut(&Residuals),
+        extrapolate: bool,
     ) -> Option<PhaseEnd> {
         observe(r);
         record.history.push(*r);
@@ -364,11 +377,29 @@ impl SimpleSolver {
         record
             .monitor
             .push(r.iteration, [sample.dp_total_pa, sample.force_z_n]);
-        if r.transport() < stop.plateau_tolerance
-            && r.continuity < stop.plateau_continuity
-            && record.monitor.settled()
-        {
+        record.approach = record.monitor.approach(&record.history, stop.tolerance);
+        let asymptotic = r.transport() < stop.plateau_tolerance;
+        if asymptotic && r.continuity < stop.plateau_continuity && record.monitor.settled() {
             return Some(PhaseEnd::Converged(Convergence::Integrals));
+        }
+        let ramp = if self.turbulence.is_some() {
+            self.settings.relax_ramp_iterations
+        } else {
+            0
+        };
+        let stationary = extrapolate && r.iteration >= ramp + crate::monitor::RATE_WINDOW;
+        let remaining = record
+            .approach
+            .and_then(|a| a.remaining)
+            .filter(|_| stationary);
+        // The continuity gate of the settled-integrals stop holds here too: a battery port
+        // (b16-23) fell to momentum residuals of 3e-5 at continuity 2e-2 and sat on that plateau,
+        // 1 % from the mean of the time loop that answered it.
+        if asymptotic
+            && r.continuity < stop.plateau_continuity
+            && remaining.is_some_and(|e| e < stop.integral_tolerance)
+        {
+            return Some(PhaseEnd::Converged(Convergence::Extrapolated));
         }
         None
     }

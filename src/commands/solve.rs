@@ -57,6 +57,7 @@ pub fn solve_case(
         match s.convergence {
             Convergence::Residuals => "converged (residuals)",
             Convergence::Integrals => "converged (settled integrals)",
+            Convergence::Extrapolated => "converged (integrals' remaining change estimated)",
             Convergence::TimeAveraged if periodic => "time-averaged (periodic: no steady state)",
             Convergence::TimeAveraged => "time-averaged (settled in time without a period)",
             Convergence::NotConverged => "NOT converged",

@@ -285,7 +285,8 @@ pub struct Row {
     pub model: String,
     /// Port Reynolds number.
     pub reynolds_port: f64,
-    /// Kind of answer ("residuals", "integrals", "time-averaged", "not-converged") or the error.
+    /// Kind of answer ("residuals", "extrapolated", "integrals", "time-averaged",
+    /// "not-converged") or the error.
     pub answer: String,
     /// True for a usable answer.
     pub ok: bool,
@@ -378,10 +379,11 @@ pub fn table(rows: &[Row]) -> String {
     let ok = rows.iter().filter(|r| r.ok).count();
     let count = |kind: &str| rows.iter().filter(|r| r.answer == kind).count();
     out.push_str(&format!(
-        "{ok} of {} points answered: {} by residuals, {} by settled integrals, {} time-averaged; \
-         {} not converged, {} failed\n",
+        "{ok} of {} points answered: {} by residuals, {} extrapolated, {} by settled integrals, \
+         {} time-averaged; {} not converged, {} failed\n",
         rows.len(),
         count("residuals"),
+        count("extrapolated"),
         count("integrals"),
         count("time-averaged"),
         count("not-converged"),

@@ -97,7 +97,7 @@ impl Check {
             if ok { 1.0 } else { 0.0 },
             1.0,
             false,
-            "residuals or settled integrals",
+            "residuals, extrapolated or settled integrals",
         )
     }
 
