@@ -22,7 +22,9 @@ fn main() -> anyhow::Result<()> {
     let seed: u64 = a.first().map_or(Ok(battery::SEED), |s| s.parse())?;
     let n: usize = a.get(1).map_or(Ok(battery::PORTS), |s| s.parse())?;
     // Optional solver keys for the stopped solve (not the reference), e.g. "relax_u = 0.9".
-    let settings = a.get(2).map_or(String::new(), |k| format!("[solver]\n{}\n", k.replace(';', "\n")));
+    let settings = a.get(2).map_or(String::new(), |k| {
+        format!("[solver]\n{}\n", k.replace(';', "\n"))
+    });
     let ports = battery::designer_ports(seed, n);
     let points = battery::points(&ports);
     let rows: Vec<String> = points

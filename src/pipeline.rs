@@ -51,6 +51,10 @@ pub struct Summary {
     /// magnitude, extrapolated from that rate; absent when the loop was not converging.
     #[serde(default)]
     pub estimated_remaining_change: Option<f64>,
+    /// The velocity (m/s) of the converged neighbour whose state, carried to this velocity,
+    /// started the solve; absent for a cold start (potential flow).
+    #[serde(default)]
+    pub started_from_m_s: Option<f64>,
     /// Relative variation of dp_total and force_z over the last settling window (sampled every
     /// iteration, so no limit cycle passes as settled).
     pub integral_variation: Option<f64>,
@@ -248,6 +252,45 @@ pub fn solve(case: &Case, v: f64, observe: impl FnMut(&Residuals)) -> anyhow::Re
     })
 }
 
+/// Solves `case` at velocity `v` (m/s) from the converged state of `neighbour` (the same case
+/// at another velocity of the same sign) carried to `v` (see [`SimpleSolver::warm_start`]) when
+/// both have the same mesh; from the cold start of [`solve`] otherwise. `summary.started_from_m_s`
+/// says which.
+pub fn solve_from(
+    case: &Case,
+    v: f64,
+    neighbour: &Solved,
+    observe: impl FnMut(&Residuals),
+) -> anyhow::Result<Solved> {
+    let start = Instant::now();
+    let (mut solver, mirrored) = build_solver(case, v)?;
+    let v0 = neighbour.summary.velocity_m_s;
+    let (old, new) = (&neighbour.solver.mesh.mesh, &solver.mesh.mesh);
+    let same_mesh =
+        mirrored == neighbour.mirrored && old.points == new.points && old.cells == new.cells;
+    let usable = same_mesh && neighbour.summary.converged && v0 * v > 0.0;
+    let flow = if usable {
+        let state = neighbour.solver.turbulence.as_ref().map(|m| m.state());
+        // The turbulence relaxation's ramp damps the first iterations of a cold start, far from
+        // the answer; a start from a converged neighbour is near it.
+        solver.settings.relax_ramp_iterations = 0;
+        solver.warm_start(&neighbour.solution.flow, state.as_ref(), v / v0)
+    } else {
+        starting_flow(case, &mut solver, v.abs())?
+    };
+    let solution = solver
+        .solve(flow, observe)
+        .with_context(|| format!("case {:?} at velocity {v} m/s", case.name))?;
+    let mut summary = summarise(case, v, &solver, &solution, start.elapsed().as_secs_f64())?;
+    summary.started_from_m_s = usable.then_some(v0);
+    Ok(Solved {
+        summary,
+        solver,
+        solution,
+        mirrored,
+    })
+}
+
 /// First-cell y+ of every wall face: (faces, y+). With k-epsilon it is the wall function's
 /// `y* = C_mu^(1/4) k^(1/2) y / nu`; in laminar flow `y u_tau / nu` with `u_tau = sqrt(|tau_w| / rho)`.
 pub fn wall_yplus(s: &SimpleSolver, sol: &Solution) -> (Vec<usize>, Vec<f64>) {
@@ -366,6 +409,7 @@ fn summarise(
         convergence: sol.convergence,
         convergence_rate: sol.approach.map(|a| a.rate),
         estimated_remaining_change: sol.approach.and_then(|a| a.remaining),
+        started_from_m_s: None,
         integral_variation: sol.integral_variation,
         fallbacks: sol.fallbacks.clone(),
         dp_total_amplitude_pa: sol.time_average.as_ref().map(|t| t.dp_total_pa.amplitude()),

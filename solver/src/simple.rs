@@ -195,6 +195,38 @@ impl SimpleSolver {
         }
     }
 
+    /// A starting state carried from `neighbour`, a solved state on the same mesh at a bulk
+    /// speed `1 / ratio` times this solver's, with its turbulence state if any: velocity and
+    /// flux scaled by the ratio, pressure by its square (the dynamic pressure that dominates a
+    /// port's losses), the turbulence fields by their dimensions; the boundary values are this
+    /// solver's own.
+    pub fn warm_start(
+        &mut self,
+        neighbour: &Flow,
+        turbulence: Option<&crate::turbulence::TurbulenceState>,
+        ratio: f64,
+    ) -> Flow {
+        let mut flow = self.initial_flow(0.0);
+        for c in [Z, R] {
+            for (v, n) in flow.u[c].internal.iter_mut().zip(&neighbour.u[c].internal) {
+                *v = ratio * n;
+            }
+            flow.u[c].update_boundary(&self.mesh);
+        }
+        for (v, n) in flow.p.internal.iter_mut().zip(&neighbour.p.internal) {
+            *v = ratio * ratio * n;
+        }
+        flow.p.update_boundary(&self.mesh);
+        flow.phi = neighbour.phi.iter().map(|f| ratio * f).collect();
+        if let (Some(model), Some(state)) = (self.turbulence.as_mut(), turbulence) {
+            model.restore(&state.scaled(model.velocity_exponents(), ratio));
+            let (cell, face) = model.effective_viscosity(&self.mesh, &self.fluid);
+            self.mu_cell = cell;
+            self.mu_face = face;
+        }
+        flow
+    }
+
     /// The pressure-correction matrix of the last iteration (for benchmarks and checks).
     pub fn correction_matrix(&self) -> &FvMatrix {
         &self.correction_matrix

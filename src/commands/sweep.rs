@@ -1,4 +1,5 @@
-//! `portdamp sweep CASE [--out DIR]`: every velocity of `flow.velocities`, in parallel, into the
+//! `portdamp sweep CASE [--out DIR]`: every velocity of `flow.velocities`, in warm-started
+//! chains run in parallel ([`chains`]), into the
 //! damping lookup table (`damping.csv`, `damping.json`), one VTU per point with a `sweep.pvd`
 //! collection, and the plots of figures E.8-E.12.
 
@@ -44,7 +45,7 @@ pub fn sweep(case: &Case, quiet: bool) -> anyhow::Result<SweepResult> {
     sweep_points(case, quiet, &all, &|_, _| Ok(()))
 }
 
-/// Solves the points `indices` of `flow.velocities` in parallel, handing each solution to
+/// Solves the points `indices` of `flow.velocities` in parallel chains, handing each solution to
 /// `on_point` (its index and the solution) as soon as it is found, on the worker's thread;
 /// returns the summaries in the order of `indices`.
 pub fn sweep_points(
@@ -55,6 +56,19 @@ pub fn sweep_points(
 ) -> anyhow::Result<SweepResult> {
     let velocities: Vec<f64> = indices.iter().map(|&i| case.flow.velocities[i]).collect();
     check_velocities(case)?;
+    // The chains are those of the whole sweep, so that a point starts from the same neighbour
+    // however the sweep ran: a resumed point whose predecessor was kept solves that predecessor
+    // again for its state (not rewritten), and its answer is the clean sweep's to the last digit.
+    let all = &case.flow.velocities;
+    let wanted = |i: usize| indices.contains(&i);
+    let runs: Vec<Vec<usize>> = chains(case, all)
+        .into_iter()
+        .filter_map(|chain| {
+            let last = chain.iter().rposition(|&i| wanted(i))?;
+            Some(chain[..=last].to_vec())
+        })
+        .collect();
+    let solves: usize = runs.iter().map(Vec::len).sum();
     // Points run in parallel with rayon; each linear solve stays on its own thread.
     solver::linear::use_single_thread();
     let bars = MultiProgress::with_draw_target(if quiet {
@@ -62,7 +76,7 @@ pub fn sweep_points(
     } else {
         ProgressDrawTarget::stderr()
     });
-    let overall = bars.add(ProgressBar::new(velocities.len() as u64));
+    let overall = bars.add(ProgressBar::new(solves as u64));
     overall.set_style(
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} points {elapsed}")
             .expect("template"),
@@ -70,48 +84,81 @@ pub fn sweep_points(
     overall.set_prefix(case.name.clone());
     let style = ProgressStyle::with_template("  v = {prefix:>9} m/s [{bar:30}] {pos:>5} it  {msg}")
         .expect("template");
-    let results: Vec<anyhow::Result<Summary>> = indices
-        .par_iter()
-        .zip(&velocities)
-        .map(|(&i, &v)| {
-            let bar = bars.add(ProgressBar::new(case.solver.max_iterations as u64));
-            bar.set_style(style.clone());
-            bar.set_prefix(format!("{v}"));
-            let solved = pipeline::solve(case, v, |r| {
-                bar.set_position(r.iteration as u64);
-                if r.iteration.is_multiple_of(10) {
-                    bar.set_message(format!("max residual {:.2e}", r.max()));
-                }
-            });
-            bar.finish_with_message(match &solved {
-                Ok(s) if s.summary.converged => format!("converged ({:?})", s.summary.convergence),
-                Ok(_) => "NOT converged".to_string(),
-                Err(e) => format!("failed: {e}"),
-            });
-            overall.inc(1);
-            if !quiet && !console_is_terminal() {
-                match &solved {
-                    Ok(s) => eprintln!(
-                        "{} v = {v} m/s: {} after {} iterations, c = {:.4e} N s/m",
-                        case.name,
-                        if s.summary.converged {
-                            "converged"
-                        } else {
-                            "NOT converged"
-                        },
-                        s.summary.iterations,
-                        s.summary.damping_n_s_m
-                    ),
-                    Err(e) => eprintln!("{} v = {v} m/s failed: {e:#}", case.name),
-                }
+    let solve_point = |v: f64, neighbour: Option<&Solved>| {
+        let bar = bars.add(ProgressBar::new(case.solver.max_iterations as u64));
+        bar.set_style(style.clone());
+        bar.set_prefix(format!("{v}"));
+        let observe = |r: &solver::flow::Residuals| {
+            bar.set_position(r.iteration as u64);
+            if r.iteration.is_multiple_of(10) {
+                bar.set_message(format!("max residual {:.2e}", r.max()));
             }
-            let summary = solved.and_then(|s| {
-                on_point(i, &s).map_err(|e| e.context(PointNotWritten))?;
-                Ok(s.summary)
-            });
-            summary.with_context(|| format!("sweep point v = {v} m/s"))
+        };
+        let solved = match neighbour {
+            Some(n) => pipeline::solve_from(case, v, n, observe),
+            None => pipeline::solve(case, v, observe),
+        };
+        bar.finish_with_message(match &solved {
+            Ok(s) if s.summary.converged => format!("converged ({:?})", s.summary.convergence),
+            Ok(_) => "NOT converged".to_string(),
+            Err(e) => format!("failed: {e}"),
+        });
+        overall.inc(1);
+        if !quiet && !console_is_terminal() {
+            match &solved {
+                Ok(s) => eprintln!(
+                    "{} v = {v} m/s: {} after {} iterations, c = {:.4e} N s/m",
+                    case.name,
+                    if s.summary.converged {
+                        "converged"
+                    } else {
+                        "NOT converged"
+                    },
+                    s.summary.iterations,
+                    s.summary.damping_n_s_m
+                ),
+                Err(e) => eprintln!("{} v = {v} m/s failed: {e:#}", case.name),
+            }
+        }
+        solved
+    };
+    // Each chain runs on one worker, every point after the first started from the one before.
+    let mut results: Vec<(usize, anyhow::Result<Summary>)> = runs
+        .par_iter()
+        .flat_map_iter(|chain| {
+            let mut previous: Option<Solved> = None;
+            chain
+                .iter()
+                .filter_map(|&i| {
+                    let v = all[i];
+                    let solved = solve_point(v, previous.as_ref());
+                    let k = indices.iter().position(|&j| j == i);
+                    let summary = match (solved, k) {
+                        (Ok(s), None) => {
+                            previous = Some(s);
+                            return None;
+                        }
+                        (Err(_), None) => return None,
+                        (Ok(s), Some(_)) => {
+                            let written = on_point(i, &s).map_err(|e| e.context(PointNotWritten));
+                            let summary = s.summary.clone();
+                            previous = Some(s);
+                            written.map(|_| summary)
+                        }
+                        (Err(e), Some(_)) => Err(e),
+                    };
+                    k.map(|k| {
+                        (
+                            k,
+                            summary.with_context(|| format!("sweep point v = {v} m/s")),
+                        )
+                    })
+                })
+                .collect::<Vec<_>>()
         })
         .collect();
+    results.sort_by_key(|r| r.0);
+    let results: Vec<anyhow::Result<Summary>> = results.into_iter().map(|r| r.1).collect();
     overall.finish();
     // A point that was solved but could not be written (a full disk) fails the whole sweep: its
     // table would silently lack a row the case asked for.
@@ -137,6 +184,38 @@ pub fn sweep_points(
         }
     }
     Ok(out)
+}
+
+/// Chains a sweep's points run in, at most, per flow direction: each chain is solved in order
+/// on one worker, its first point from the cold start and every other from the converged point
+/// before it (see BENCHMARKS.md, "Sweeps"). A fixed number, not the machine's core count, so a
+/// sweep's answers do not depend on where it runs.
+pub const SWEEP_CHAINS: usize = 2;
+
+/// The chains of `velocities` (positions into it) for `case`: per sign, in order of speed, cut
+/// into at most [`SWEEP_CHAINS`] runs of neighbouring speeds of near-equal length; one chain per
+/// point when the mesh is graded for each velocity (`mesh.first_cell_yplus`), where no point can
+/// start from another's state and chains would only run the points on fewer workers.
+pub fn chains(case: &Case, velocities: &[f64]) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    for forward in [true, false] {
+        let mut group: Vec<usize> = (0..velocities.len())
+            .filter(|&k| (velocities[k] > 0.0) == forward)
+            .collect();
+        group.sort_by(|&a, &b| velocities[a].abs().total_cmp(&velocities[b].abs()));
+        let n = group.len();
+        let one_mesh = group
+            .windows(2)
+            .all(|w| case.mesh_controls(velocities[w[0]]) == case.mesh_controls(velocities[w[1]]));
+        let parts = if one_mesh { n.min(SWEEP_CHAINS) } else { n };
+        let mut start = 0;
+        for c in 0..parts {
+            let end = start + (n - start) / (parts - c);
+            out.push(group[start..end].to_vec());
+            start = end;
+        }
+    }
+    out
 }
 
 /// A sweep needs at least one velocity.
@@ -687,4 +766,23 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
         "wrote {}/damping.csv, damping.json, sweep.pvd, *.svg",
         out.display()
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chains_run_neighbouring_speeds_per_direction_and_split_graded_meshes() {
+        let mut case = Case::from_toml(crate::cases::EMBEDDED[0].1).unwrap();
+        let v = [0.01, 0.02, 0.05, -0.01, -0.03, 0.1, 0.2];
+        // Forward by speed, cut in two near-equal runs; each reverse point its own chain.
+        assert_eq!(
+            chains(&case, &v),
+            vec![vec![0, 1], vec![2, 5, 6], vec![3], vec![4]]
+        );
+        // A mesh graded for each velocity: no point can start from another's state.
+        case.first_cell_yplus = Some(1.0);
+        assert_eq!(chains(&case, &v).len(), v.len());
+    }
 }

@@ -305,6 +305,10 @@ impl TurbulenceModel for KEpsilon {
         [&self.k, &self.epsilon]
     }
 
+    fn velocity_exponents(&self) -> [i32; 2] {
+        [2, 3]
+    }
+
     fn fields_mut(&mut self) -> [&mut Field; 2] {
         [&mut self.k, &mut self.epsilon]
     }

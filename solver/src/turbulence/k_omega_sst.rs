@@ -312,6 +312,10 @@ impl TurbulenceModel for KOmegaSst {
         [&self.k, &self.omega]
     }
 
+    fn velocity_exponents(&self) -> [i32; 2] {
+        [2, 1]
+    }
+
     fn fields_mut(&mut self) -> [&mut Field; 2] {
         [&mut self.k, &mut self.omega]
     }

@@ -63,6 +63,40 @@ pub struct TurbulenceState {
     wall_values: Vec<WallValues>,
 }
 
+impl TurbulenceState {
+    /// This state carried to a bulk speed `ratio` times its own: the fields by `exponents`
+    /// (see [`TurbulenceModel::velocity_exponents`]), `mu_t ~ k^2 / epsilon ~ k / omega` and
+    /// `y*` by the ratio, the wall production by its cube; the wall viscosity, which the first
+    /// correction recomputes, stays.
+    pub fn scaled(&self, exponents: [i32; 2], ratio: f64) -> TurbulenceState {
+        let scale = |f: &Field, e: i32| {
+            let s = ratio.powi(e);
+            Field {
+                internal: f.internal.iter().map(|v| v * s).collect(),
+                boundary: f.boundary.iter().map(|v| v * s).collect(),
+                conditions: f.conditions.clone(),
+            }
+        };
+        TurbulenceState {
+            fields: [
+                scale(&self.fields[0], exponents[0]),
+                scale(&self.fields[1], exponents[1]),
+            ],
+            mu_t: self.mu_t.iter().map(|v| v * ratio).collect(),
+            wall_values: self
+                .wall_values
+                .iter()
+                .map(|w| WallValues {
+                    y_star: w.y_star * ratio,
+                    mu_wall: w.mu_wall,
+                    production: w.production * ratio.powi(3),
+                    fixed: w.fixed * ratio.powi(exponents[1]),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// A RANS turbulence model with two transported fields, the first of them k.
 pub trait TurbulenceModel: std::fmt::Debug + Send + Sync {
     /// The name a case file selects it by.
@@ -71,6 +105,10 @@ pub trait TurbulenceModel: std::fmt::Debug + Send + Sync {
     fn equations(&self) -> [&'static str; 2];
     /// The transported fields, in equation order.
     fn fields(&self) -> [&Field; 2];
+    /// The power of the bulk speed each field scales with at a fixed geometry and Reynolds-number
+    /// independent turbulence (k ~ U^2; epsilon ~ U^3, omega ~ U): how a state solved at one
+    /// speed is carried to another as a starting guess.
+    fn velocity_exponents(&self) -> [i32; 2];
     /// The transported fields, for conditions set from outside (an outlet's backflow).
     fn fields_mut(&mut self) -> [&mut Field; 2];
     /// Turbulence kinetic energy, m^2/s^2.
