@@ -131,10 +131,12 @@ fn sweep_verify_carries_the_gci_of_c_that_bounds_its_true_error() {
     for row in rows {
         let v = &row["damping_verification"];
         let c = row["damping_n_s_m"].as_f64().unwrap();
-        assert_eq!(
-            v["values"][2].as_f64().unwrap(),
-            c,
-            "the fine mesh is the sweep's own"
+        // The fine mesh is the sweep's own, solved again to the study's iteration tolerance:
+        // the row's c lies within the sweep's own (solver.integral_tolerance, 1e-3) of it.
+        let fine = v["values"][2].as_f64().unwrap();
+        assert!(
+            ((fine - c) / fine).abs() < 1e-3,
+            "fine mesh {fine} against the row's {c}"
         );
         assert_eq!(v["convergence"], "monotone", "{v}");
         let gci = v["gci_fine"].as_f64().unwrap();

@@ -487,8 +487,9 @@ pub fn plot_sweep(
 }
 
 /// The grid-convergence study of c at every answered point of a sweep (`sweep --verify`): the
-/// point's own solve is the fine mesh, the two coarser ones of `verify` are solved here, all
-/// points and both meshes in parallel. `None` where a coarser mesh gave no answer (warned).
+/// three meshes of `verify`, the point's own the finest, are solved here to the study's
+/// iteration tolerance, all points and meshes in parallel. `None` where a mesh gave no answer
+/// (warned).
 pub fn verify_points(
     case: &Case,
     points: &[Summary],
@@ -497,7 +498,7 @@ pub fn verify_points(
     let family = verify::mesh_family(case, ratio)?;
     let jobs: Vec<(usize, usize)> = (0..points.len())
         .filter(|&i| points[i].converged)
-        .flat_map(|i| [(i, 0), (i, 1)])
+        .flat_map(|i| [(i, 0), (i, 1), (i, 2)])
         .collect();
     let solved: Vec<anyhow::Result<Summary>> = jobs
         .par_iter()
@@ -506,10 +507,10 @@ pub fn verify_points(
             verify::solve_all(std::slice::from_ref(&family[level]), v).map(|mut s| s.remove(0))
         })
         .collect();
-    let mut coarser: Vec<[Option<Summary>; 2]> = vec![[None, None]; points.len()];
+    let mut meshes: Vec<[Option<Summary>; 3]> = vec![[None, None, None]; points.len()];
     for (&(i, level), r) in jobs.iter().zip(solved) {
         match r {
-            Ok(s) => coarser[i][level] = Some(s),
+            Ok(s) => meshes[i][level] = Some(s),
             Err(e) => eprintln!(
                 "warning: v = {} m/s: not verified: {e:#}",
                 points[i].velocity_m_s
@@ -518,11 +519,11 @@ pub fn verify_points(
     }
     points
         .iter()
-        .zip(coarser)
-        .map(|(p, c)| match c {
-            [Some(a), Some(b)] => {
+        .zip(meshes)
+        .map(|(p, m)| match m {
+            [Some(a), Some(b), Some(c)] => {
                 let v = p.velocity_m_s;
-                let r = verify::report(&family, &[a, b, p.clone()], v, ratio)?;
+                let r = verify::report(&family, &[a, b, c], v, ratio)?;
                 Ok(r.quantities.get("damping_n_s_m").cloned())
             }
             _ => Ok(None),

@@ -113,14 +113,26 @@ fn coarsened(case: &Case, ratio: f64, level: i32) -> Result<Case, CaseError> {
     Ok(c)
 }
 
-/// The case on its two coarser meshes and its own: coarse, medium, fine.
+/// The integrals' remaining change (relative) each mesh of a study is solved to: the default
+/// 1e-3 of the extrapolated stop is of the order of the differences between fine meshes (0.4 %
+/// between the README's medium and fine seed meshes) and would pass into the observed order;
+/// Celik et al. (2008) ask for iteration errors far below them. 1e-5 is about where the residual
+/// stop at 1e-6 left the integrals of the seed ports.
+pub const STUDY_INTEGRAL_TOLERANCE: f64 = 1e-5;
+
+/// The case on its two coarser meshes and its own: coarse, medium, fine, each solved to
+/// [`STUDY_INTEGRAL_TOLERANCE`] (or the case's own, if tighter).
 pub fn mesh_family(case: &Case, ratio: f64) -> Result<[Case; 3], CaseError> {
     let ratio = check_ratio(ratio)?;
-    Ok([
+    let mut family = [
         coarsened(case, ratio, 2)?,
         coarsened(case, ratio, 1)?,
         case.clone(),
-    ])
+    ];
+    for c in &mut family {
+        c.solver.integral_tolerance = c.solver.integral_tolerance.min(STUDY_INTEGRAL_TOLERANCE);
+    }
+    Ok(family)
 }
 
 /// Solves `cases` at `v` in parallel; every one must give an answer.
