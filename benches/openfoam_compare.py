@@ -16,11 +16,11 @@ portdamp's do.
 
 Usage: python3 benches/openfoam_compare.py [--iterations 5000] [--velocities 0.01 0.05 0.1]
        [--cases cases/seed-sudden.toml cases/seed-conical.toml] [--work /tmp/of-compare]
-       [--repeat 3] [--reuse-openfoam]
+       [--repeat 3] [--reuse-openfoam] [--own-velocity]
 portdamp's figures are those of the median (by time to the answer) of --repeat identical solves.
 Needs: cargo build --release; Debian's openfoam (v1912) with /usr/share/openfoam/etc/bashrc.
 """
-import argparse, csv, json, os, re, subprocess, time
+import argparse, csv, json, os, re, subprocess, time, tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.environ.get("PORTDAMP_BIN", os.path.join(ROOT, "target", "release", "portdamp"))
@@ -38,7 +38,7 @@ def settled(values):
 
 def portdamp_once(case, v, out):
     t = time.time()
-    subprocess.run([BIN, "solve", case, "--velocity", str(v), "--quiet", "--out", out], check=True,
+    subprocess.run([BIN, "solve", case, "--velocity", str(v), "--quiet", "--force", "--out", out], check=True,
                    env={**os.environ, "RAYON_NUM_THREADS": "1"})
     wall = time.time() - t
     s = json.load(open(os.path.join(out, "summary.json")))
@@ -99,6 +99,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--iterations", type=int, default=5000)
     ap.add_argument("--velocities", type=float, nargs="+", default=[0.01, 0.05, 0.1])
+    ap.add_argument("--own-velocity", action="store_true",
+                    help="solve each case at its own flow.velocity instead of --velocities")
     ap.add_argument("--cases", nargs="+", default=["cases/seed-sudden.toml", "cases/seed-conical.toml"])
     ap.add_argument("--work", default="/tmp/of-compare")
     ap.add_argument("--repeat", type=int, default=3, help="portdamp solves per point (median kept)")
@@ -107,7 +109,8 @@ def main():
     a = ap.parse_args()
     rows = []
     for case in a.cases:
-        for v in a.velocities:
+        own = [tomllib.load(open(os.path.join(ROOT, case), "rb"))["flow"]["velocity"]]
+        for v in own if a.own_velocity else a.velocities:
             tag = f"{os.path.basename(case)[:-5]}-{v}"
             s, pd_wall = portdamp(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "portdamp"), a.repeat)
             of = simplefoam(os.path.join(ROOT, case), v, os.path.join(a.work, tag, "openfoam"), a.iterations,

@@ -10,8 +10,8 @@
 //! ports and the D 60 sudden and conical ports, whose meshes are graded per velocity).
 
 use portdamp::case::Case;
-use portdamp::commands::sweep::chains;
-use portdamp::pipeline::{self, Solved, Summary};
+use portdamp::commands::sweep::sweep;
+use portdamp::pipeline::{self, Summary};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -23,29 +23,11 @@ fn cold(case: &Case) -> Vec<Summary> {
         .collect()
 }
 
+/// The sweep as `portdamp sweep` runs it (its chains), without the files.
 fn warm(case: &Case) -> Vec<Summary> {
-    let v = &case.flow.velocities;
-    let mut out: Vec<(usize, Summary)> = chains(case, v)
-        .par_iter()
-        .flat_map_iter(|chain| {
-            let mut previous: Option<Solved> = None;
-            chain
-                .iter()
-                .map(|&k| {
-                    let s = match &previous {
-                        Some(n) => pipeline::solve_from(case, v[k], n, |_| {}),
-                        None => pipeline::solve(case, v[k], |_| {}),
-                    }
-                    .unwrap();
-                    let summary = s.summary.clone();
-                    previous = Some(s);
-                    (k, summary)
-                })
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    out.sort_by_key(|x| x.0);
-    out.into_iter().map(|x| x.1).collect()
+    let result = sweep(case, true).unwrap();
+    assert!(result.failed.is_empty());
+    result.points
 }
 
 fn timed(f: impl Fn() -> Vec<Summary>, repeat: usize) -> (f64, Vec<Summary>) {

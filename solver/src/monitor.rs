@@ -66,7 +66,8 @@ pub struct Sample {
 pub const RATE_BLOCK: usize = 20;
 /// Consecutive blocks whose maxima must each fall: with two (one ratio) the battery's laminar
 /// ports with an open outlet stopped on their start-up transient up to 1.5x their tolerance
-/// (`examples/stop_study.rs`, seed 16); with three, none of the 269 points exceeded it.
+/// (`examples/stop_study.rs`, seed 16); with three, none of the 272 points that stop so
+/// exceeds it.
 pub const RATE_BLOCKS: usize = 3;
 /// Iterations the rate of approach reads.
 pub const RATE_WINDOW: usize = RATE_BLOCK * RATE_BLOCKS;
