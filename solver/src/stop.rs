@@ -1,6 +1,8 @@
 //! When a loop stops: the criterion it is given and the watch that reads every iteration.
 //!
-//! A steady loop ends converged when every residual is below the tolerance, or when the
+//! A steady loop ends converged when every residual is below the tolerance; when, behind the
+//! plateau gates below, the integrals' remaining change extrapolated from their rate of approach
+//! is below the integral tolerance (SIMPLEC only, see [`crate::monitor::Approach`]); or when the
 //! momentum and turbulence residuals are below the plateau tolerance and the integrals a user
 //! reads have settled (see [`crate::monitor`]). It ends unconverged when the iteration budget is
 //! spent, or early when the watch sees the iteration diverge, stall or run into a limit cycle,
