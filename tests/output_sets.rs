@@ -51,6 +51,11 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `portdamp frf MODEL --damping CSV --out OUT`.
+fn frf_with_damping(model: &Path, csv: &Path, out: &Path) -> Output {
+    run(&["frf", s(model), "--damping", s(csv), "--out", s(out)])
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -452,14 +457,7 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
     // model given the closed-form [hydraulic] by hand.
     let bare = model_without_port(&dir);
     let csv = out.join("damping.csv");
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&csv),
-        "--out",
-        s(&dir.join("a")),
-    ]);
+    let o = frf_with_damping(&bare, &csv, &dir.join("a"));
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("port from"));
     let by_hand = std::fs::read_to_string(&bare).unwrap().replace(
@@ -471,14 +469,7 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
         ),
     );
     let by_hand = write_case(&dir, "by-hand.toml", &by_hand);
-    let o = run(&[
-        "frf",
-        s(&by_hand),
-        "--damping",
-        s(&csv),
-        "--out",
-        s(&dir.join("b")),
-    ]);
+    let o = frf_with_damping(&by_hand, &csv, &dir.join("b"));
     assert!(o.status.success(), "{}", stderr(&o));
     let notch = |d: &str| -> f64 {
         let v: serde_json::Value = serde_json::from_str(
@@ -498,16 +489,7 @@ fn frf_takes_the_port_from_the_sweep_and_readers_refuse_broken_sets() {
         }
     }
     let edited_csv = edited.join("damping.csv");
-    let frf_on_edited = || {
-        run(&[
-            "frf",
-            s(&bare),
-            "--damping",
-            s(&edited_csv),
-            "--out",
-            s(&dir.join("c")),
-        ])
-    };
+    let frf_on_edited = || frf_with_damping(&bare, &edited_csv, &dir.join("c"));
     let mut text = std::fs::read_to_string(edited.join("damping.csv")).unwrap();
     text = text.replacen("true", "false", 1);
     std::fs::write(edited.join("damping.csv"), text).unwrap();
@@ -646,14 +628,7 @@ fn readers_check_the_whole_set_and_resume_checks_each_points_files() {
         json.replacen("\"port_diameter_m\": ", "\"port_diameter_m\": 1", 1),
     )
     .unwrap();
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&edited.join("damping.csv")),
-        "--out",
-        s(&dir.join("f1")),
-    ]);
+    let o = frf_with_damping(&bare, &edited.join("damping.csv"), &dir.join("f1"));
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("damping.json"), "{}", stderr(&o));
     // A point's fields deleted: the set is not the run's.
@@ -665,14 +640,7 @@ fn readers_check_the_whole_set_and_resume_checks_each_points_files() {
     let bare_set = copy("no-manifest");
     std::fs::remove_file(bare_set.join("manifest.json")).unwrap();
     std::fs::remove_file(bare_set.join("damping.json")).unwrap();
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&bare_set.join("damping.csv")),
-        "--out",
-        s(&dir.join("f2")),
-    ]);
+    let o = frf_with_damping(&bare, &bare_set.join("damping.csv"), &dir.join("f2"));
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     // --resume re-solves a point whose fields were damaged, keeping the others.
     let damaged = copy("damaged");
@@ -711,14 +679,7 @@ fn readers_check_the_whole_set_and_resume_checks_each_points_files() {
     assert_complete_set(&out, &case);
     // --resume continues only a sweep: into an frf folder it is refused, not a replacement.
     let frf_out = dir.join("f3");
-    let o = run(&[
-        "frf",
-        s(&bare),
-        "--damping",
-        s(&out.join("damping.csv")),
-        "--out",
-        s(&frf_out),
-    ]);
+    let o = frf_with_damping(&bare, &out.join("damping.csv"), &frf_out);
     assert!(o.status.success(), "{}", stderr(&o));
     let o = run(&[
         "sweep",
