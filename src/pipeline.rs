@@ -237,39 +237,29 @@ pub fn starting_flow(case: &Case, solver: &mut SimpleSolver, v: f64) -> anyhow::
 
 /// Solves `case` at velocity `v` (m/s); `observe` sees the residuals of every iteration.
 pub fn solve(case: &Case, v: f64, observe: impl FnMut(&Residuals)) -> anyhow::Result<Solved> {
-    let start = Instant::now();
-    let (mut solver, mirrored) = build_solver(case, v)?;
-    let flow = starting_flow(case, &mut solver, v.abs())?;
-    let solution = solver
-        .solve(flow, observe)
-        .with_context(|| format!("case {:?} at velocity {v} m/s", case.name))?;
-    let summary = summarise(case, v, &solver, &solution, start.elapsed().as_secs_f64())?;
-    Ok(Solved {
-        summary,
-        solver,
-        solution,
-        mirrored,
-    })
+    solve_from(case, v, None, observe)
 }
 
 /// Solves `case` at velocity `v` (m/s) from the converged state of `neighbour` (the same case
 /// at another velocity of the same sign) carried to `v` (see [`SimpleSolver::warm_start`]) when
-/// both have the same mesh; from the cold start of [`solve`] otherwise. `summary.started_from_m_s`
-/// says which.
+/// both have the same mesh; from the cold start (potential flow, [`starting_flow`]) otherwise or
+/// without one. `summary.started_from_m_s` says which.
 pub fn solve_from(
     case: &Case,
     v: f64,
-    neighbour: &Solved,
+    neighbour: Option<&Solved>,
     observe: impl FnMut(&Residuals),
 ) -> anyhow::Result<Solved> {
     let start = Instant::now();
     let (mut solver, mirrored) = build_solver(case, v)?;
-    let v0 = neighbour.summary.velocity_m_s;
-    let (old, new) = (&neighbour.solver.mesh.mesh, &solver.mesh.mesh);
-    let same_mesh =
-        mirrored == neighbour.mirrored && old.points == new.points && old.cells == new.cells;
-    let usable = same_mesh && neighbour.summary.converged && v0 * v > 0.0;
-    let flow = if usable {
+    let warm = neighbour.filter(|n| {
+        let (old, new) = (&n.solver.mesh.mesh, &solver.mesh.mesh);
+        let same_mesh =
+            mirrored == n.mirrored && old.points == new.points && old.cells == new.cells;
+        same_mesh && n.summary.converged && n.summary.velocity_m_s * v > 0.0
+    });
+    let flow = if let Some(neighbour) = warm {
+        let v0 = neighbour.summary.velocity_m_s;
         let state = neighbour.solver.turbulence.as_ref().map(|m| m.state());
         // The turbulence relaxation's ramp damps the first iterations of a cold start, far from
         // the answer; a start from a converged neighbour is near it.
@@ -282,7 +272,7 @@ pub fn solve_from(
         .solve(flow, observe)
         .with_context(|| format!("case {:?} at velocity {v} m/s", case.name))?;
     let mut summary = summarise(case, v, &solver, &solution, start.elapsed().as_secs_f64())?;
-    summary.started_from_m_s = usable.then_some(v0);
+    summary.started_from_m_s = warm.map(|n| n.summary.velocity_m_s);
     Ok(Solved {
         summary,
         solver,

@@ -76,7 +76,7 @@ fn a_point_started_from_its_neighbour_reaches_the_same_answer_sooner() {
     let case = Case::from_toml(&text).unwrap();
     let neighbour = pipeline::solve(&case, v * 2.0 / 3.0, |_| {}).unwrap();
     assert!(neighbour.summary.converged);
-    let warm = pipeline::solve_from(&case, v, &neighbour, |_| {})
+    let warm = pipeline::solve_from(&case, v, Some(&neighbour), |_| {})
         .unwrap()
         .summary;
     let cold = pipeline::solve(&case, v, |_| {}).unwrap().summary;
@@ -94,7 +94,7 @@ fn a_point_started_from_its_neighbour_reaches_the_same_answer_sooner() {
         cold.iterations
     );
     // A neighbour in the other direction is no start: the mirrored mesh is another mesh.
-    let reverse = pipeline::solve_from(&case, -v, &neighbour, |_| {})
+    let reverse = pipeline::solve_from(&case, -v, Some(&neighbour), |_| {})
         .unwrap()
         .summary;
     assert_eq!(reverse.started_from_m_s, None);

@@ -94,10 +94,7 @@ pub fn sweep_points(
                 bar.set_message(format!("max residual {:.2e}", r.max()));
             }
         };
-        let solved = match neighbour {
-            Some(n) => pipeline::solve_from(case, v, n, observe),
-            None => pipeline::solve(case, v, observe),
-        };
+        let solved = pipeline::solve_from(case, v, neighbour, observe);
         bar.finish_with_message(match &solved {
             Ok(s) if s.summary.converged => format!("converged ({:?})", s.summary.convergence),
             Ok(_) => "NOT converged".to_string(),
