@@ -146,3 +146,75 @@ fn sweep_verify_carries_the_gci_of_c_that_bounds_its_true_error() {
         );
     }
 }
+
+/// The D 60 / d 20 mm sudden port at 0.2 m/s (port 1.8 m/s, Re 36 000) with `model` and the
+/// walls meshed for `y_plus`.
+fn d60_sudden(model: &str, y_plus: f64) -> String {
+    format!(
+        "name = \"d60\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n\
+         [geometry]\nkind = \"port\"\nreservoir_diameter = 0.060\nport_diameter = 0.020\n\
+         port_length = 0.100\nupstream_length = 0.030\ndownstream_length = 0.060\n\
+         inlet = \"sudden\"\noutlet = \"sudden\"\n\
+         [flow]\nmodel = \"{model}\"\nvelocity = 0.2\nends = \"closed\"\n\
+         [mesh]\nradial_cells = 32\nfirst_cell_yplus = {y_plus}\n"
+    )
+}
+
+/// Smallest distance from a bore wall face (r = 10 mm) to its cell centre on the case's mesh, m.
+fn bore_wall_distance(case: &portdamp::case::Case) -> f64 {
+    let (s, _) = portdamp::pipeline::build_solver(case, 0.2).unwrap();
+    let g = &s.mesh.mesh;
+    let ni = g.n_internal();
+    g.patch(geometry::PatchKind::PortWall)
+        .unwrap()
+        .faces()
+        .filter(|&f| (g.face_centre[f][geometry::R] - 0.010).abs() < 1e-9)
+        .map(|f| s.mesh.wall_distance[f - ni])
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_wall_function_keeps_its_log_layer_cell_on_every_mesh_of_a_study() {
+    // The log-law wall cell is part of the model (the ERCOFTAC guidelines keep it in the log
+    // layer under refinement), a resolved wall's part of the discretisation: on the three meshes
+    // of a ratio-2 study the k-epsilon bore cell stays at y+ 50, y = 50 nu / u_tau with u_tau
+    // from Colebrook's smooth-pipe friction at the port's Re 36 000, while SST's wall cell
+    // coarsens with the core (y+ 2, 1, 0.5).
+    let nu = 1.0e-6;
+    let (u, d) = (1.8, 0.020);
+    let re = u * d / nu;
+    let mut x = 7.0f64; // 1 / sqrt(f), fixed-point iteration of Colebrook's equation
+    for _ in 0..50 {
+        x = -2.0 * (2.51 * x / re).log10();
+    }
+    let u_tau = u / (8.0f64).sqrt() / x;
+    for (model, y_plus, factors) in [
+        ("k-epsilon", 50.0, [1.0, 1.0, 1.0]),
+        ("k-omega-sst", 0.5, [4.0, 2.0, 1.0]),
+    ] {
+        let case = portdamp::case::Case::from_toml(&d60_sudden(model, y_plus)).unwrap();
+        let family = portdamp::commands::verify::mesh_family(&case, 2.0).unwrap();
+        let mut cells = Vec::new();
+        for (c, factor) in family.iter().zip(factors) {
+            let y = bore_wall_distance(c);
+            let expected = factor * y_plus * nu / u_tau;
+            assert!(
+                (y / expected - 1.0).abs() < 0.01,
+                "{model}, radial_cells {}: bore wall cell centre at {y:.4e} m, y+ {y_plus} x {factor} puts it at {expected:.4e} m",
+                c.mesh.radial_cells
+            );
+            cells.push(
+                portdamp::pipeline::build_solver(c, 0.2)
+                    .unwrap()
+                    .0
+                    .mesh
+                    .n_cells(),
+            );
+        }
+        // The core coarsens by the ratio in both directions: cell counts fall about fourfold.
+        for w in cells.windows(2) {
+            let r = w[1] as f64 / w[0] as f64;
+            assert!((2.5..6.0).contains(&r), "{model}: cells {cells:?}");
+        }
+    }
+}

@@ -224,7 +224,10 @@ impl Axial {
 const MAX_GRADED_JUNCTION_SLOPE: f64 = 1.0;
 
 /// Cells (at least `n`) and grading of a row of thickness `t` (m) whose wall cells are `h` (m)
-/// high with neighbour ratios at most `max_growth`; uniform when `t / n` is already below `h`.
+/// high with neighbour ratios at most `max_growth`. Where `t / n` is already below `h` (a
+/// log-layer wall cell on a fine core) the `n` cells grow towards the wall instead (a ratio
+/// below 1), as far as `max_growth` lets them: a wall function needs its cell centre in the log
+/// layer however fine the core is.
 fn graded_to_wall_cell(
     n: usize,
     t: f64,
@@ -246,7 +249,18 @@ fn graded_to_wall_cell(
     // The grading ratio (spacing max/min) whose wall cell is h at n cells, by bisection in log.
     let ratio_for = |n: usize| {
         if wall_cell(n, 1.0) <= h {
-            return 1.0;
+            // Coarser than the core: the inverse map's wall cell grows as its ratio falls to 0,
+            // its neighbour growth too; take the ratio that meets h or the growth limit first.
+            let (mut lo, mut hi) = (1.0e-8f64, 1.0f64);
+            for _ in 0..100 {
+                let mid = (lo * hi).sqrt();
+                if wall_cell(n, mid) < h && growth(n, mid) <= max_growth {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return hi;
         }
         let (mut lo, mut hi) = (1.0f64, 1.0e8f64);
         for _ in 0..100 {
@@ -263,7 +277,7 @@ fn graded_to_wall_cell(
     loop {
         let ratio = ratio_for(n);
         // A row thinner than its wall cells cannot hold them: the cap ends the loop there.
-        if growth(n, ratio) <= max_growth || n as f64 * h >= t {
+        if ratio <= 1.0 || growth(n, ratio) <= max_growth || n as f64 * h >= t {
             return (n, ratio);
         }
         n += (n / 10).max(1);

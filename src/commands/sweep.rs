@@ -773,6 +773,8 @@ mod tests {
     #[test]
     fn chains_run_neighbouring_speeds_per_direction_and_split_graded_meshes() {
         let mut case = Case::from_toml(crate::cases::EMBEDDED[0].1).unwrap();
+        // One mesh for every velocity (the graded mesh of mesh.wall_grading).
+        case.first_cell_yplus = None;
         let v = [0.01, 0.02, 0.05, -0.01, -0.03, 0.1, 0.2];
         // Forward by speed, cut in two near-equal runs; each reverse point its own chain.
         assert_eq!(

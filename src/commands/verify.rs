@@ -2,10 +2,12 @@
 //! on three systematically refined meshes (Celik et al. 2008), the case's own mesh the finest.
 //!
 //! Each coarser mesh divides `mesh.radial_cells` and `mesh.min_block_cells` by the ratio and,
-//! with `mesh.first_cell_yplus`, multiplies the wall y+ by it and raises the largest growth from
-//! cell to cell to the power of it, so every cell (the wall cells too) coarsens alike in both
-//! directions; `mesh.aspect_ratio` is kept. The refinement ratios the GCI
-//! uses are measured from the cell counts.
+//! with `mesh.first_cell_yplus`, raises the largest growth from cell to cell to the power of it
+//! and, for a resolved wall treatment, multiplies the wall y+ by it, so every cell (the wall
+//! cells too) coarsens alike in both directions; a wall function's y+ is held, its wall cell
+//! being part of the model ([`solver::turbulence::WallRange::wall_cell_refines`]).
+//! `mesh.aspect_ratio` is kept. The refinement ratios the GCI uses are measured from the cell
+//! counts.
 
 use crate::case::{Case, CaseError};
 use crate::output;
@@ -98,7 +100,14 @@ fn coarsened(case: &Case, ratio: f64, level: i32) -> Result<Case, CaseError> {
     let mut c = case.clone();
     c.mesh.radial_cells = (case.mesh.radial_cells as f64 / f).round() as usize;
     c.mesh.min_block_cells = ((case.mesh.min_block_cells as f64 / f).round() as usize).max(1);
-    c.first_cell_yplus = case.first_cell_yplus.map(|y| y * f);
+    let refines = case
+        .flow
+        .model
+        .turbulence()
+        .is_none_or(|m| m.wall_yplus.wall_cell_refines);
+    c.first_cell_yplus = case
+        .first_cell_yplus
+        .map(|y| if refines { y * f } else { y });
     c.mesh.max_growth = case.mesh.max_growth.powf(f);
     if c.mesh.radial_cells < 2 {
         return Err(CaseError {

@@ -92,6 +92,7 @@ pub const ENTRY_TWO_LAYER: ModelEntry = ModelEntry {
         valid: &[[0.0, 1.5], [40.0, 300.0]],
         advised: 1.0,
         mesh_default: Some(1.0),
+        wall_cell_refines: true,
     },
     build: |mesh, boundaries, fluid, initial| {
         let mut model = KEpsilon::new(mesh, boundaries, fluid, initial);
@@ -113,6 +114,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
         valid: &[[30.0, 100.0]],
         advised: 50.0,
         mesh_default: None,
+        wall_cell_refines: false,
     },
     build: |mesh, boundaries, fluid, initial| {
         Box::new(KEpsilon::new(mesh, boundaries, fluid, initial))

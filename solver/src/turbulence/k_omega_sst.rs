@@ -88,6 +88,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
         valid: &[[0.0, 2.0], [30.0, 300.0]],
         advised: 0.5,
         mesh_default: Some(0.5),
+        wall_cell_refines: true,
     },
     build: |mesh, boundaries, fluid, initial| {
         Box::new(KOmegaSst::new(mesh, boundaries, fluid, initial))

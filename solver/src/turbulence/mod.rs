@@ -184,8 +184,13 @@ pub struct WallRange {
     pub advised: f64,
     /// The y+ its walls are meshed for when the case asks for none: the resolved treatments'
     /// sublayer (a mesh graded by a fixed ratio puts their first cell in the buffer layer on most
-    /// ports); `None` keeps the graded mesh (the log-law wall functions).
+    /// ports), the log layer for the wall functions; `None` keeps the graded mesh.
     pub mesh_default: Option<f64>,
+    /// Whether a mesh study refines the wall cell with the core. A resolved treatment's wall
+    /// cell is part of the discretisation; a wall function's is part of the model, whose first
+    /// cell must stay in the log layer as the core is refined (Casey & Wintergerste 2000,
+    /// ERCOFTAC Best Practice Guidelines, sec. 4.3), so `verify` holds its y+.
+    pub wall_cell_refines: bool,
 }
 
 impl WallRange {
