@@ -68,25 +68,19 @@ def simplefoam(case, v, out, iterations, rho, reuse):
         foam.run(out, "simpleFoam")
     wall = time.time() - t
     steps = foam.steps(out, "simpleFoam")
-    p_in, exec_t, p0i, p0o, fz = [], [], None, None, None
+    p_in, exec_t, fz = [], [], None
     for st in steps:
         m = re.search(r"areaAverage\(inlet\) of p = (\S+)", st)
         e = re.search(r"ExecutionTime = (\S+) s", st)
         if m and e:
             p_in.append(float(m.group(1)))
             exec_t.append(float(e.group(1)))
-        a = re.search(r"weightedAverage\(inlet\) of total\(p\) = (\S+)", st)
-        b = re.search(r"weightedAverage\(outlet\) of total\(p\) = (\S+)", st)
         f = re.search(r"Sum of forces\s+Total\s+: \((\S+) (\S+) (\S+)\)", st)
-        # simpleFoam's p holds 2/3 k (the momentum equation takes only dev(R)); portdamp's plane
-        # pressures subtract it, so the same is done here with the mass-weighted k of each plane.
-        ki = re.search(r"weightedAverage\(inlet\) of k = (\S+)", st)
-        ko = re.search(r"weightedAverage\(outlet\) of k = (\S+)", st)
-        if a and b and f:
-            p0i, p0o, fz = float(a.group(1)), float(b.group(1)), float(f.group(3))
-            if ki and ko:
-                p0i -= 2.0 / 3.0 * float(ki.group(1))
-                p0o -= 2.0 / 3.0 * float(ko.group(1))
+        if f:
+            fz = float(f.group(3))
+    # simpleFoam's p holds 2/3 k (the momentum equation takes only dev(R)); portdamp's plane
+    # pressures subtract it, and so does plane_totals with the mass-weighted k of each plane.
+    p0i, p0o = foam.plane_totals(out)
     k = settled(p_in)
     return {"dp_total_pa": (p0i - p0o) * rho, "force_z_n": fz * WEDGE_TO_FULL,
             "iterations_to_answer": k + 1, "seconds_to_answer": exec_t[k],

@@ -111,6 +111,40 @@ pub fn contraction(
     cone_half_angle_deg: Option<f64>,
     t: Treatment,
 ) -> anyhow::Result<(f64, bool)> {
+    let (case, f) = contraction_case(sigma, re, cone_half_angle_deg, t)?;
+    loss_coefficient(
+        &case,
+        f.inlet_velocity_m_s,
+        f.small_velocity_m_s,
+        f.fitting_z_m,
+        f.up,
+        f.down,
+    )
+}
+
+/// Where a fitting case is measured: velocities, the fitting plane and the straight lengths whose
+/// total-pressure lines are fitted (m).
+#[derive(Debug, Clone, Copy)]
+pub struct FittingLayout {
+    /// Bulk velocity at the inlet, m/s.
+    pub inlet_velocity_m_s: f64,
+    /// Bulk velocity in the small pipe, m/s (K is on its dynamic pressure).
+    pub small_velocity_m_s: f64,
+    /// Axial position of the fitting, m.
+    pub fitting_z_m: f64,
+    /// Upstream fit range, m.
+    pub up: [f64; 2],
+    /// Downstream fit range, m.
+    pub down: [f64; 2],
+}
+
+/// The case of [`contraction`] and where it is measured.
+pub fn contraction_case(
+    sigma: f64,
+    re: f64,
+    cone_half_angle_deg: Option<f64>,
+    t: Treatment,
+) -> anyhow::Result<(Case, FittingLayout)> {
     let d = SMALL_D;
     let u_small = re * NU / d;
     let big_d = d / sigma.sqrt();
@@ -132,14 +166,16 @@ pub fn contraction(
         }
     };
     let case = duct_case(&name, re, top, t)?;
-    loss_coefficient(
-        &case,
-        u_small * sigma,
-        u_small,
-        l1,
-        [8.0 * big_d, up_end],
-        [l1 + 20.0 * d, l1 + 38.0 * d],
-    )
+    Ok((
+        case,
+        FittingLayout {
+            inlet_velocity_m_s: u_small * sigma,
+            small_velocity_m_s: u_small,
+            fitting_z_m: l1,
+            up: [8.0 * big_d, up_end],
+            down: [l1 + 20.0 * d, l1 + 38.0 * d],
+        },
+    ))
 }
 
 /// Borda-Carnot and Rennels checks of one model at area ratios `sigmas` and Reynolds number `re`,
