@@ -211,10 +211,11 @@ fn a_wall_function_keeps_its_log_layer_cell_on_every_mesh_of_a_study() {
                     .n_cells(),
             );
         }
-        // The core coarsens by the ratio in both directions: cell counts fall about fourfold.
+        // The core coarsens by the ratio 2 in both directions: cell counts fall about fourfold,
+        // less where the held log-layer rows keep their cells (at least by the ratio).
         for w in cells.windows(2) {
             let r = w[1] as f64 / w[0] as f64;
-            assert!((2.5..6.0).contains(&r), "{model}: cells {cells:?}");
+            assert!((2.0..6.0).contains(&r), "{model}: cells {cells:?}");
         }
     }
 }

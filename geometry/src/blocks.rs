@@ -223,45 +223,31 @@ impl Axial {
 /// of 52-59 degrees they stalled SIMPLE and the time loop (BENCHMARKS.md section 7).
 const MAX_GRADED_JUNCTION_SLOPE: f64 = 1.0;
 
-/// Cells (at least `n`) and grading of a row of thickness `t` (m) whose wall cells are `h` (m)
-/// high with neighbour ratios at most `max_growth`. Where `t / n` is already below `h` (a
-/// log-layer wall cell on a fine core) the `n` cells grow towards the wall instead (a ratio
-/// below 1), as far as `max_growth` lets them: a wall function needs its cell centre in the log
-/// layer however fine the core is.
+/// Cells and grading of a row of thickness `t` (m) whose wall cells are `h` (m) high with
+/// neighbour ratios at most `max_growth`, from the `n` cells of the core spacing `t / n`. A wall
+/// cell finer than the core adds cells where the growth needs them. A coarser one (a log-layer
+/// wall cell on a fine core: a wall function needs its cell centre in the log layer however fine
+/// the core is) takes fewer cells, down to `min_cells`, growing towards the wall (a ratio below
+/// 1) with none finer than the core spacing, so refining the core refines the row's inside only.
 fn graded_to_wall_cell(
     n: usize,
     t: f64,
     h: f64,
     max_growth: f64,
+    min_cells: usize,
     clustering: Clustering,
 ) -> (usize, f64) {
-    let wall_cell =
-        |n: usize, ratio: f64| t * (1.0 - stretch(1.0 - 1.0 / n as f64, clustering, ratio));
+    let x = |n: usize, ratio: f64, j: usize| stretch(j as f64 / n as f64, clustering, ratio);
+    let wall_cell = |n: usize, ratio: f64| t * (1.0 - x(n, ratio, n - 1));
+    let spacings = |n: usize, ratio: f64| (1..=n).map(move |j| x(n, ratio, j) - x(n, ratio, j - 1));
     let growth = |n: usize, ratio: f64| {
-        let x = |j: usize| stretch(j as f64 / n as f64, clustering, ratio);
-        (1..n)
-            .map(|j| {
-                let (a, b) = (x(j) - x(j - 1), x(j + 1) - x(j));
-                a.max(b) / a.min(b)
-            })
+        let d: Vec<f64> = spacings(n, ratio).collect();
+        d.windows(2)
+            .map(|w| w[0].max(w[1]) / w[0].min(w[1]))
             .fold(1.0, f64::max)
     };
-    // The grading ratio (spacing max/min) whose wall cell is h at n cells, by bisection in log.
-    let ratio_for = |n: usize| {
-        if wall_cell(n, 1.0) <= h {
-            // Coarser than the core: the inverse map's wall cell grows as its ratio falls to 0,
-            // its neighbour growth too; take the ratio that meets h or the growth limit first.
-            let (mut lo, mut hi) = (1.0e-8f64, 1.0f64);
-            for _ in 0..100 {
-                let mid = (lo * hi).sqrt();
-                if wall_cell(n, mid) < h && growth(n, mid) <= max_growth {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return hi;
-        }
+    // The ratio (spacing max/min, above 1) whose wall cell is h at n cells, by bisection in log.
+    let finer = |n: usize| {
         let (mut lo, mut hi) = (1.0f64, 1.0e8f64);
         for _ in 0..100 {
             let mid = (lo * hi).sqrt();
@@ -273,15 +259,55 @@ fn graded_to_wall_cell(
         }
         hi
     };
-    let mut n = n;
-    loop {
-        let ratio = ratio_for(n);
-        // A row thinner than its wall cells cannot hold them: the cap ends the loop there.
-        if ratio <= 1.0 || growth(n, ratio) <= max_growth || n as f64 * h >= t {
-            return (n, ratio);
+    if wall_cell(n, 1.0) > h {
+        let mut n = n;
+        loop {
+            let ratio = finer(n);
+            // A row thinner than its wall cells cannot hold them: the cap ends the loop there.
+            if growth(n, ratio) <= max_growth || n as f64 * h >= t {
+                return (n, ratio);
+            }
+            n += (n / 10).max(1);
         }
-        n += (n / 10).max(1);
     }
+    // Coarser than the core: the inverse map's wall cell grows as its ratio falls from 1, and so
+    // do its neighbour growth and the refinement of its inside; the ratio at which h or one of
+    // the limits is met first, by bisection in log.
+    let core = t / n as f64 * (1.0 - 1e-9);
+    let coarser = |m: usize| {
+        let ok = |r: f64| {
+            wall_cell(m, r) <= h
+                && growth(m, r) <= max_growth
+                && spacings(m, r).all(|d| d * t >= core)
+        };
+        let (mut lo, mut hi) = (1.0e-8f64, 1.0f64);
+        for _ in 0..60 {
+            let mid = (lo * hi).sqrt();
+            if ok(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    };
+    let mut best = (n, 1.0);
+    for m in (min_cells.max(1)..n).rev() {
+        if wall_cell(m, 1.0) > h {
+            // Uniform cells of this count are already coarser than h: grade them finer to it.
+            let ratio = finer(m);
+            if growth(m, ratio) <= max_growth {
+                best = (m, ratio);
+            }
+            break;
+        }
+        let ratio = coarser(m);
+        best = (m, ratio);
+        if wall_cell(m, ratio) >= h * (1.0 - 1e-9) {
+            break;
+        }
+    }
+    best
 }
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -363,9 +389,14 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
         };
         chain_rows[root] = match controls.wall_cell_m {
             None => (n, controls.wall_grading),
-            Some(h) => {
-                graded_to_wall_cell(n, chain_thickness[root], h, controls.max_growth, clustering)
-            }
+            Some(h) => graded_to_wall_cell(
+                n,
+                chain_thickness[root],
+                h,
+                controls.max_growth,
+                controls.min_block_cells,
+                clustering,
+            ),
         };
     }
     let h_z = controls.aspect_ratio * h_r;
@@ -393,13 +424,25 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
         let n = count(l, h_z);
         match (controls.wall_cell_m, graded_ends(c)) {
             (Some(h), [true, true]) => {
-                let (n, r) =
-                    graded_to_wall_cell(n, l, h, controls.max_growth, Clustering::BothEnds);
+                let (n, r) = graded_to_wall_cell(
+                    n,
+                    l,
+                    h,
+                    controls.max_growth,
+                    controls.min_block_cells,
+                    Clustering::BothEnds,
+                );
                 (n, r, Axial::BothEnds)
             }
             (Some(h), [start, true]) | (Some(h), [start @ true, _]) => {
-                let (n, r) =
-                    graded_to_wall_cell(n, l, h, controls.max_growth, Clustering::TowardsEnd);
+                let (n, r) = graded_to_wall_cell(
+                    n,
+                    l,
+                    h,
+                    controls.max_growth,
+                    controls.min_block_cells,
+                    Clustering::TowardsEnd,
+                );
                 (n, r, if start { Axial::Start } else { Axial::End })
             }
             _ => (n, controls.wall_grading, Axial::BothEnds),

@@ -219,9 +219,10 @@ proptest! {
 
     #[test]
     fn wall_cells_have_the_height_asked_for_and_grow_no_faster_than_allowed(
-        log_h in -5.5f64..-2.8, growth in 1.08f64..1.4,
+        log_h in -5.5f64..-1.5, growth in 1.08f64..1.4,
     ) {
-        // Up to 1.6 mm: five times the 0.31 mm core cell, a log-layer wall cell on a fine core.
+        // Up to 32 mm: a hundred times the 0.31 mm core cell and more than the 5 mm radius, a
+        // log-layer wall cell on a fine core at a low Reynolds number.
         let h = 10f64.powf(log_h);
         let controls = MeshControls { wall_cell_m: Some(h), max_growth: growth, ..Default::default() };
         let pipe = Outline::pipe(0.01, 0.1).unwrap();
@@ -234,16 +235,14 @@ proptest! {
             .map(|w| w[0].max(w[1]) / w[0].min(w[1]))
             .fold(1.0, f64::max);
         prop_assert!(steepest <= growth * (1.0 + 1e-9), "growth {steepest} > {growth}");
-        // The wall cell is h, or (coarser than the core) as close to it as the growth allows.
+        // The wall cell is h; coarser than the core, at most h and no cell of the row finer than
+        // the core (fewer cells, graded to it), so the row holds no sliver.
         let uniform = 0.005 / controls.radial_cells as f64;
-        prop_assert!(
-            (wall / h - 1.0).abs() < 1e-6
-                || (h > uniform && wall < h && wall > uniform && steepest > growth * (1.0 - 1e-6)),
-            "wall cell {wall} vs {h} (core {uniform}, growth {steepest})"
-        );
-        if h > uniform {
-            // Coarser than the core: the cells grow towards the wall.
-            prop_assert!(heights.windows(2).all(|w| w[1] >= w[0] * (1.0 - 1e-12)), "{heights:?}");
+        if h <= uniform {
+            prop_assert!((wall / h - 1.0).abs() < 1e-6, "wall cell {wall} vs {h}");
+        } else {
+            prop_assert!(wall <= h * (1.0 + 1e-6) && wall >= uniform * (1.0 - 1e-9), "wall cell {wall} vs {h} (core {uniform})");
+            prop_assert!(heights.iter().all(|&d| d >= uniform * (1.0 - 1e-6)), "{heights:?} finer than {uniform}");
         }
         // Axially too: the cells on the inlet plane are h long, or as long as the growth allows.
         let inlet = mesh.patch(PatchKind::Inlet).unwrap();
@@ -252,7 +251,7 @@ proptest! {
             let c = mesh.cells[mesh.owner[f]];
             let z = c.iter().map(|&p| mesh.points[p][Z]).fold(f64::MIN, f64::max);
             prop_assert!(
-                (z / h - 1.0).abs() < 1e-6 || (h > h_z && z < h && z > h_z),
+                (z / h - 1.0).abs() < 1e-6 || (h > h_z && z <= h * (1.0 + 1e-6) && z >= h_z * (1.0 - 1e-9)),
                 "inlet cell {z} long vs {h}"
             );
         }
