@@ -4,8 +4,7 @@
 //! Prints one JSON line: portdamp's K, dp_total between the end planes and the mesh.
 
 use portdamp::output::openfoam;
-use portdamp::pipeline;
-use portdamp::validate::fittings::{contraction, contraction_case, Treatment};
+use portdamp::validate::fittings::{contraction_case, loss_coefficient, Treatment};
 use portdamp::validate::measure::rennels_contraction;
 
 fn main() -> anyhow::Result<()> {
@@ -21,9 +20,10 @@ fn main() -> anyhow::Result<()> {
         first_cell_yplus: a.get(5).map(|n| n.parse()).transpose()?,
     };
     let (case, layout) = contraction_case(sigma, re, None, t)?;
-    let (k, converged) = contraction(sigma, re, None, t)?;
+    let (k, solved) = loss_coefficient(&case, &layout)?;
+    let s = solved.summary;
+    let converged = s.converged;
     let v = layout.inlet_velocity_m_s;
-    let s = pipeline::solve(&case, v, |_| {})?.summary;
     let poly = openfoam::export(&case, v, std::path::Path::new(&a[3]), 20_000)?;
     println!(
         "{{\"k\": {k}, \"rennels\": {}, \"converged\": {converged}, \"dp_total_pa\": {}, \

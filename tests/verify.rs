@@ -160,17 +160,20 @@ fn d60_sudden(model: &str, y_plus: f64) -> String {
     )
 }
 
-/// Smallest distance from a bore wall face (r = 10 mm) to its cell centre on the case's mesh, m.
-fn bore_wall_distance(case: &portdamp::case::Case) -> f64 {
+/// Smallest distance from a bore wall face (r = 10 mm) to its cell centre on the case's mesh
+/// (m), and the mesh's cell count.
+fn bore_wall_distance(case: &portdamp::case::Case) -> (f64, usize) {
     let (s, _) = portdamp::pipeline::build_solver(case, 0.2).unwrap();
     let g = &s.mesh.mesh;
     let ni = g.n_internal();
-    g.patch(geometry::PatchKind::PortWall)
+    let y = g
+        .patch(geometry::PatchKind::PortWall)
         .unwrap()
         .faces()
         .filter(|&f| (g.face_centre[f][geometry::R] - 0.010).abs() < 1e-9)
         .map(|f| s.mesh.wall_distance[f - ni])
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min);
+    (y, s.mesh.n_cells())
 }
 
 #[test]
@@ -196,20 +199,14 @@ fn a_wall_function_keeps_its_log_layer_cell_on_every_mesh_of_a_study() {
         let family = portdamp::commands::verify::mesh_family(&case, 2.0).unwrap();
         let mut cells = Vec::new();
         for (c, factor) in family.iter().zip(factors) {
-            let y = bore_wall_distance(c);
+            let (y, n_cells) = bore_wall_distance(c);
             let expected = factor * y_plus * nu / u_tau;
             assert!(
                 (y / expected - 1.0).abs() < 0.01,
                 "{model}, radial_cells {}: bore wall cell centre at {y:.4e} m, y+ {y_plus} x {factor} puts it at {expected:.4e} m",
                 c.mesh.radial_cells
             );
-            cells.push(
-                portdamp::pipeline::build_solver(c, 0.2)
-                    .unwrap()
-                    .0
-                    .mesh
-                    .n_cells(),
-            );
+            cells.push(n_cells);
         }
         // The core coarsens by the ratio 2 in both directions: cell counts fall about fourfold,
         // less where the held log-layer rows keep their cells (at least by the ratio).

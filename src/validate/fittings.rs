@@ -57,19 +57,13 @@ fn duct_case(name: &str, re: f64, top: Vec<[f64; 2]>, t: Treatment) -> anyhow::R
     Ok(case)
 }
 
-/// Loss coefficient of the fitting at `z_fit` from total-pressure lines fitted over `up` and `down`.
-fn loss_coefficient(
-    case: &Case,
-    u_in: f64,
-    u_small: f64,
-    z_fit: f64,
-    up: [f64; 2],
-    down: [f64; 2],
-) -> anyhow::Result<(f64, bool)> {
-    let s = pipeline::solve(case, u_in, |_| {})?;
+/// Solves a fitting `case` laid out as `f` and measures its loss coefficient from the
+/// total-pressure lines fitted over `f.up` and `f.down`: (K on the small-pipe velocity, the solve).
+pub fn loss_coefficient(case: &Case, f: &FittingLayout) -> anyhow::Result<(f64, pipeline::Solved)> {
+    let s = pipeline::solve(case, f.inlet_velocity_m_s, |_| {})?;
     let rho = case.fluid.density_kg_m3;
-    let a = total_pressure_profile(&s, rho, up[0], up[1]);
-    let b = total_pressure_profile(&s, rho, down[0], down[1]);
+    let a = total_pressure_profile(&s, rho, f.up[0], f.up[1]);
+    let b = total_pressure_profile(&s, rho, f.down[0], f.down[1]);
     anyhow::ensure!(
         a.len() >= 3 && b.len() >= 3,
         "{}: too few planes to fit",
@@ -77,8 +71,9 @@ fn loss_coefficient(
     );
     let (sa, ia) = line_fit(&a);
     let (sb, ib) = line_fit(&b);
-    let dp0 = (sa * z_fit + ia) - (sb * z_fit + ib);
-    Ok((dp0 / (0.5 * rho * u_small * u_small), s.summary.converged))
+    let dp0 = (sa * f.fitting_z_m + ia) - (sb * f.fitting_z_m + ib);
+    let u = f.small_velocity_m_s;
+    Ok((dp0 / (0.5 * rho * u * u), s))
 }
 
 /// Loss coefficient of a sudden expansion of area ratio `sigma` at small-pipe Reynolds number
@@ -92,14 +87,15 @@ pub fn sudden_expansion(sigma: f64, re: f64, t: Treatment) -> anyhow::Result<(f6
     let (l1, l2) = (30.0 * d, 30.0 * big_d);
     let top = vec![[0.0, r], [l1, r], [l1, big_r], [l1 + l2, big_r]];
     let case = duct_case(&format!("sudden expansion sigma {sigma:.3}"), re, top, t)?;
-    loss_coefficient(
-        &case,
-        u_small,
-        u_small,
-        l1,
-        [12.0 * d, 28.0 * d],
-        [l1 + 15.0 * big_d, l1 + 28.0 * big_d],
-    )
+    let layout = FittingLayout {
+        inlet_velocity_m_s: u_small,
+        small_velocity_m_s: u_small,
+        fitting_z_m: l1,
+        up: [12.0 * d, 28.0 * d],
+        down: [l1 + 15.0 * big_d, l1 + 28.0 * big_d],
+    };
+    let (k, s) = loss_coefficient(&case, &layout)?;
+    Ok((k, s.summary.converged))
 }
 
 /// Loss coefficient of a contraction of area ratio `sigma` at small-pipe Reynolds number `re`,
@@ -111,15 +107,9 @@ pub fn contraction(
     cone_half_angle_deg: Option<f64>,
     t: Treatment,
 ) -> anyhow::Result<(f64, bool)> {
-    let (case, f) = contraction_case(sigma, re, cone_half_angle_deg, t)?;
-    loss_coefficient(
-        &case,
-        f.inlet_velocity_m_s,
-        f.small_velocity_m_s,
-        f.fitting_z_m,
-        f.up,
-        f.down,
-    )
+    let (case, layout) = contraction_case(sigma, re, cone_half_angle_deg, t)?;
+    let (k, s) = loss_coefficient(&case, &layout)?;
+    Ok((k, s.summary.converged))
 }
 
 /// Where a fitting case is measured: velocities, the fitting plane and the straight lengths whose
