@@ -18,7 +18,7 @@
 //!   corrector, turbulence update); [`steady`]: the steady loop, SIMPLEC with pseudo-transient
 //!   continuation as its fallback; [`transient`]: the time loop; [`periodic`]: the time loop
 //!   under a periodic boundary drive until its cycles repeat; [`stop`] and [`monitor`]: when a
-//!   loop stops;
+//!   loop stops; [`statistics`]: the mean of a time loop's series and its confidence interval;
 //! - [`report`]: the integrals a user reads (pressure drops, port force, damping).
 //!
 //! All quantities are SI; areas and volumes are per radian of revolution, so a mass flux `phi` is
@@ -46,6 +46,7 @@ pub mod pressure;
 pub mod report;
 pub mod settings;
 pub mod simple;
+pub mod statistics;
 pub mod steady;
 pub mod stop;
 pub mod terms;
