@@ -142,35 +142,47 @@ impl WallFunction {
         if du == 0.0 {
             return 0.0;
         }
+        let cap = 50.0 / self.kappa;
+        // F and dF/du_tau: dy+/du+ = 1 + (exp(kappa u+) - 1 - kappa u+ - (kappa u+)^2/2) / E.
         let f = |u_tau: f64| {
-            let u_plus = (du / u_tau).min(50.0 / self.kappa);
-            self.spalding_y_plus(u_plus) - y * u_tau / nu
+            let u_plus = du / u_tau;
+            if u_plus >= cap {
+                return (self.spalding_y_plus(cap) - y * u_tau / nu, -y / nu);
+            }
+            let ku = self.kappa * u_plus;
+            let dy_du = 1.0 + self.kappa * (ku.exp_m1() - ku - 0.5 * ku * ku) / self.e;
+            (
+                self.spalding_y_plus(u_plus) - y * u_tau / nu,
+                -dy_du * u_plus / u_tau - y / nu,
+            )
         };
         // F falls with u_tau (u+ falls, y+ rises): the root is bracketed by the laminar value
         // and the first value where F < 0, found by doubling.
         let mut lo = (nu * du / y).sqrt();
         let mut hi = 2.0 * lo;
-        while f(hi) > 0.0 {
+        while f(hi).0 > 0.0 {
             lo = hi;
             hi *= 2.0;
         }
         let mut u = 0.5 * (lo + hi);
         for _ in 0..100 {
-            let fu = f(u);
+            let (fu, slope) = f(u);
             if fu > 0.0 {
                 lo = u;
             } else {
                 hi = u;
             }
-            let h = 1e-7 * u;
-            let slope = (f(u + h) - f(u - h)) / (2.0 * h);
             let newton = u - fu / slope;
-            u = if newton > lo && newton < hi && slope < 0.0 {
+            let next = if newton > lo && newton < hi && slope < 0.0 {
                 newton
             } else {
                 0.5 * (lo + hi)
             };
-            if hi - lo <= 1e-12 * u {
+            // Newton's step or the bracket below the tolerance: Newton alone moves one bracket
+            // end only, so the bracket need not close where Newton has converged.
+            let converged = (next - u).abs() <= 1e-12 * u || hi - lo <= 1e-12 * u;
+            u = next;
+            if converged {
                 break;
             }
         }
