@@ -414,6 +414,8 @@ fn summarise(
             .map(|t| solver::transient::TimeAverage {
                 dp_total_pa: t.dp_total_pa.signed(sign),
                 force_z_n: t.force_z_n.signed(sign),
+                dp_total_interval: t.dp_total_interval.map(|i| i.signed(sign)),
+                force_z_interval: t.force_z_interval.map(|i| i.signed(sign)),
                 ..t
             }),
         velocity_m_s: v,

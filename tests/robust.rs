@@ -237,9 +237,9 @@ fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
         dp.min < dp.mean && dp.mean < dp.max && dp.amplitude() > 1e-3 * dp.mean,
         "{dp:?}"
     );
-    // The period fits the simulated block: at least three periods in the last 400 steps.
+    // The period fits the averaging window: at least three periods in it.
     assert!(
-        3.0 / f <= 400.0 * t.dt_s * (1.0 + 1e-9),
+        3.0 / f <= t.averaged_steps as f64 * t.dt_s * (1.0 + 1e-9),
         "f {f} Hz, dt {} s",
         t.dt_s
     );

@@ -62,10 +62,8 @@ impl PeriodicControls {
             outer_tolerance: self.outer_tolerance,
             relax_u: self.relax_u,
             relax_turbulence: self.relax_turbulence,
-            max_steps: self.max_cycles * self.steps_per_cycle,
-            block_steps: self.steps_per_cycle,
-            min_periods: 1,
-            mean_tolerance: self.energy_tolerance,
+            // Every outer iteration, as the oscillating-flow maps were validated with.
+            turbulence_on_final_only: false,
         }
     }
 }

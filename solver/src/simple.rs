@@ -336,8 +336,32 @@ impl SimpleSolver {
         inertia: Inertia,
         relax_turbulence: f64,
     ) -> Result<Residuals, SolverError> {
+        self.iterate_outer(flow, iteration, inertia, relax_turbulence, true)
+    }
+
+    /// [`SimpleSolver::iterate`], with the turbulence update left out when `turbulence` is false
+    /// (the turbulence residuals are then zero: nothing was solved).
+    pub fn iterate_outer(
+        &mut self,
+        flow: &mut Flow,
+        iteration: usize,
+        inertia: Inertia,
+        relax_turbulence: f64,
+        turbulence: bool,
+    ) -> Result<Residuals, SolverError> {
         let [u_z, u_r] = self.momentum_predictor(flow, iteration, inertia)?;
         let continuity = self.pressure_corrector(flow, iteration)?;
+        if !turbulence {
+            // The next predictor takes the gradients of this iteration's velocity.
+            self.grad_u = None;
+            return finite(flow, iteration).map(|_| Residuals {
+                iteration,
+                u_z,
+                u_r,
+                continuity,
+                turbulence: [0.0; 2],
+            });
+        }
         // A time step's rho V / dt, for the turbulence fields as for the momentum (steady: none).
         let rate: Vec<f64> = match inertia {
             Inertia::Transient { dt_s, levels, .. } if levels.turbulence.is_some() => {
@@ -358,13 +382,7 @@ impl SimpleSolver {
             _ => None,
         };
         let turbulence = self.correct_turbulence(flow, iteration, relax_turbulence, time)?;
-        if !(flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite()) {
-            return Err(SolverError::Diverged {
-                iteration,
-                equation: "p",
-                residual: f64::NAN,
-            });
-        }
+        finite(flow, iteration)?;
         Ok(Residuals {
             iteration,
             u_z,
@@ -563,6 +581,19 @@ impl SimpleSolver {
         }
         self.grad_u = Some(grad_u);
         Ok(residuals)
+    }
+}
+
+/// A non-finite velocity or pressure is a divergence.
+fn finite(flow: &Flow, iteration: usize) -> Result<(), SolverError> {
+    if flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite() {
+        Ok(())
+    } else {
+        Err(SolverError::Diverged {
+            iteration,
+            equation: "p",
+            residual: f64::NAN,
+        })
     }
 }
 

@@ -39,6 +39,14 @@ pub struct MeanInterval {
 }
 
 impl MeanInterval {
+    /// The interval of `sign x` for `sign` = +1 or -1 (a mirrored solve's quantities).
+    pub fn signed(self, sign: f64) -> MeanInterval {
+        MeanInterval {
+            mean: sign.signum() * self.mean,
+            ..self
+        }
+    }
+
     /// The half-width relative to the mean's magnitude (infinite at a zero mean with a spread).
     pub fn relative_half_width(&self) -> f64 {
         if self.half_width_95 == 0.0 {

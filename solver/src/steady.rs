@@ -17,7 +17,7 @@ use crate::flow::{Flow, Residuals};
 use crate::monitor::{Approach, Convergence, IntegralMonitor, Sample};
 use crate::simple::SimpleSolver;
 use crate::stop::{StopCriterion, Trend, Watch};
-use crate::transient::{TimeAverage, TimeControls};
+use crate::transient::{AverageStop, TimeAverage, TimeControls};
 use crate::turbulence::TurbulenceState;
 use crate::u_eqn::Inertia;
 use geometry::{R, Z};
@@ -119,6 +119,8 @@ enum PhaseEnd {
     /// The budget was spent.
     Exhausted,
     Stalled(usize),
+    /// Momentum and turbulence converged on a continuity plateau at the iteration.
+    ContinuityPlateau(usize),
     /// A limit cycle of this period (iterations) was running at the iteration.
     LimitCycle(usize, usize),
     Diverging(usize, String),
@@ -175,16 +177,25 @@ impl SimpleSolver {
         let mut time_average = None;
         let mut time_series = Vec::new();
         let mut end = self.simplec(&mut flow, stop, &mut record, &mut best, &mut observe);
-        for (from, to) in [
-            (Algorithm::Simplec, Algorithm::PseudoTransient),
-            (Algorithm::PseudoTransient, Algorithm::TimeAccurate),
-        ] {
+        let mut from = Algorithm::Simplec;
+        while from != Algorithm::TimeAccurate {
             let (iteration, reason) = match &end {
                 PhaseEnd::Converged(_) => break,
                 PhaseEnd::Exhausted => (record.history.len(), "ran out of iterations".to_string()),
                 PhaseEnd::Stalled(it) => (*it, "stalled".to_string()),
+                PhaseEnd::ContinuityPlateau(it) => (
+                    *it,
+                    "continuity on a plateau with momentum and turbulence converged".to_string(),
+                ),
                 PhaseEnd::LimitCycle(it, p) => (*it, format!("limit cycle of period {p}")),
                 PhaseEnd::Diverging(it, why) => (*it, why.clone()),
+            };
+            // A flow whose mass balance alone will not settle is stationary, not steady: the
+            // time loop answers it; pseudo-time steps would only march the same plateau.
+            let to = match (from, &end) {
+                (_, PhaseEnd::ContinuityPlateau(_)) => Algorithm::TimeAccurate,
+                (Algorithm::Simplec, _) => Algorithm::PseudoTransient,
+                _ => Algorithm::TimeAccurate,
             };
             let restarted_from = if matches!(end, PhaseEnd::Diverging(..)) {
                 self.restore(&best, &mut flow);
@@ -204,8 +215,10 @@ impl SimpleSolver {
             record.monitor = IntegralMonitor::new(1, stop.settle_window, stop.integral_tolerance);
             if to == Algorithm::TimeAccurate {
                 let controls = TimeControls::for_flow(self, &flow);
+                let average_stop = AverageStop::for_settings(&self.settings);
                 let first = record.history.len() + 1;
-                let t = self.solve_transient(flow, &controls, first, &mut observe)?;
+                let t =
+                    self.solve_transient(flow, &controls, &average_stop, first, &mut observe)?;
                 record.history.extend(t.history);
                 record.samples.extend(t.samples);
                 flow = t.mean_flow;
@@ -236,6 +249,7 @@ impl SimpleSolver {
                     courant_start,
                 );
             }
+            from = to;
         }
         let convergence = match end {
             PhaseEnd::Converged(c) => c,
@@ -301,6 +315,7 @@ impl SimpleSolver {
                 Trend::Diverging => return PhaseEnd::Diverging(it, "diverging".to_string()),
                 Trend::Stalled => return PhaseEnd::Stalled(it),
                 Trend::LimitCycle(p) => return PhaseEnd::LimitCycle(it, p),
+                Trend::ContinuityPlateau => return PhaseEnd::ContinuityPlateau(it),
                 Trend::Improving => {}
             }
             self.keep_best(&watch, it, flow, best);
@@ -348,6 +363,9 @@ impl SimpleSolver {
                 }
                 Err(_) => Trend::Diverging,
             };
+            if trend == Trend::ContinuityPlateau {
+                return PhaseEnd::ContinuityPlateau(it);
+            }
             if trend != Trend::Improving {
                 if back_offs == BACK_OFFS {
                     return match trend {

@@ -29,6 +29,10 @@ pub struct StopCriterion {
     pub settle_window: usize,
     /// Iterations without a halving of the best residuals after which the loop has stalled.
     pub stall_window: usize,
+    /// Iterations without a fall of the best continuity residual by a quarter, above
+    /// `plateau_continuity` with the transport residuals below `plateau_tolerance`, that make a
+    /// continuity plateau.
+    pub continuity_window: usize,
     /// Growth of the largest residual over its best that counts as diverging.
     pub divergence_growth: f64,
 }
@@ -42,6 +46,19 @@ const PLATEAU_CONTINUITY: f64 = 1e-3;
 /// seed ports' SIMPLEC halves its residuals every 10-50 iterations while it converges; 500 is the
 /// settling window and more, so a continuity plateau whose integrals still settle is not cut off.
 const STALL_WINDOW: usize = 500;
+
+/// Iterations a continuity plateau must hold: momentum and turbulence have converged but the mass
+/// balance does not (a stationary, not exactly steady, flow: the seed sudden port with SST holds
+/// continuity at 1e-2 to 4e-2 from iteration 200 on, dp_total within 0.05 % of its time mean).
+const CONTINUITY_WINDOW: usize = 100;
+/// The fall of the continuity residual over the window that keeps it from being a plateau,
+/// between the geometric means of the window's first and last [`CONTINUITY_SPAN`] iterations (the
+/// residual is noisy). None at all: on the seed conical port with SST, which converges, the
+/// ratio climbs to 0.75 over the first 400 iterations; on the seed sudden port it passes 1 at
+/// iteration 300 and stays at 1-3.
+const CONTINUITY_FALL: f64 = 1.0;
+/// Iterations of each geometric mean of [`CONTINUITY_FALL`].
+const CONTINUITY_SPAN: usize = 50;
 
 /// A largest residual this many times its best so far is a divergence under way: converging
 /// solves of the battery rise at most a decade above their best after the first iterations, the
@@ -59,6 +76,7 @@ impl StopCriterion {
             integral_tolerance: s.integral_tolerance,
             settle_window: s.settle_window,
             stall_window: STALL_WINDOW.max(s.settle_window),
+            continuity_window: CONTINUITY_WINDOW,
             divergence_growth: DIVERGENCE_GROWTH,
         }
     }
@@ -76,6 +94,9 @@ pub enum Trend {
     /// No halving of the residuals over the cycle window while dp_total repeats itself with
     /// this period (iterations).
     LimitCycle(usize),
+    /// Momentum and turbulence below the plateau tolerance while continuity has sat above its
+    /// plateau bound for the continuity window: a steady answer that is not there.
+    ContinuityPlateau,
 }
 
 /// Iterations a limit cycle must fill, with no halving of the best residuals, before it is
@@ -124,6 +145,8 @@ pub struct Watch {
     best: [f64; 2],
     /// Iteration at which either best last halved.
     last_halving: usize,
+    /// ln of the continuity residual of the last continuity window and span.
+    ln_continuity: VecDeque<f64>,
     /// Best largest residual (for the divergence test) and its iteration.
     best_max: (f64, usize),
     start: usize,
@@ -142,6 +165,7 @@ impl Watch {
             criterion,
             best: [f64::INFINITY; 2],
             last_halving: start,
+            ln_continuity: VecDeque::with_capacity(CONTINUITY_WINDOW + CONTINUITY_SPAN),
             best_max: (f64::INFINITY, start),
             start,
             recent: VecDeque::with_capacity(CYCLE_WINDOW),
@@ -160,6 +184,12 @@ impl Watch {
                 self.last_halving = r.iteration;
             }
         }
+        let span = self.criterion.continuity_window + CONTINUITY_SPAN;
+        if self.ln_continuity.len() == span {
+            self.ln_continuity.pop_front();
+        }
+        self.ln_continuity
+            .push_back(r.continuity.max(f64::MIN_POSITIVE).ln());
         let max = r.max();
         if max < self.best_max.0 {
             self.best_max = (max, r.iteration);
@@ -171,6 +201,8 @@ impl Watch {
             Trend::Stalled
         } else if let Some(p) = self.limit_cycle(r.iteration) {
             Trend::LimitCycle(p)
+        } else if self.continuity_plateau(r) {
+            Trend::ContinuityPlateau
         } else {
             Trend::Improving
         }
@@ -192,6 +224,23 @@ impl Watch {
             return None;
         }
         limit_cycle_period(x)
+    }
+
+    /// Continuity has not fallen by [`CONTINUITY_FALL`] over the continuity window and stays above
+    /// the plateau bound, while the transport residuals are below the plateau tolerance.
+    fn continuity_plateau(&self, r: &Residuals) -> bool {
+        let c = &self.criterion;
+        let x = &self.ln_continuity;
+        if x.len() < c.continuity_window + CONTINUITY_SPAN
+            || r.continuity < c.plateau_continuity
+            || r.transport() >= c.plateau_tolerance
+        {
+            return false;
+        }
+        let mean = |it: &mut dyn Iterator<Item = &f64>| it.sum::<f64>() / CONTINUITY_SPAN as f64;
+        let first = mean(&mut x.iter().take(CONTINUITY_SPAN));
+        let last = mean(&mut x.iter().rev().take(CONTINUITY_SPAN));
+        last - first >= CONTINUITY_FALL.ln()
     }
 
     /// The best largest residual so far.
@@ -258,6 +307,33 @@ mod tests {
         // 0.9^7 = 0.478 is the first power below 1/2: halvings at 1, 8, ..., 50 (= 1 + 7 x 7),
         // the last one where the plateau begins.
         assert_eq!(stalled, Some(50 + STALL_WINDOW));
+    }
+
+    #[test]
+    fn converged_transport_over_a_flat_continuity_is_a_plateau_a_slow_fall_is_not() {
+        let c = StopCriterion::steady(&SolverSettings::default());
+        // Continuity flat at 1e-2 with a +-50 % sawtooth of period 7, momentum at 1e-6: the first
+        // iteration whose window (100 + 50) is full is a plateau.
+        let noisy = |i: usize| 1e-2 * (1.0 + 0.5 * ((i % 7) as f64 / 3.0 - 1.0));
+        let run = |continuity: &dyn Fn(usize) -> f64, momentum: f64| {
+            let mut w = Watch::new(c, 1);
+            (1..1000).find(|&i| {
+                w.observe(&residuals(i, continuity(i), momentum), 1.0) == Trend::ContinuityPlateau
+            })
+        };
+        assert_eq!(run(&noisy, 1e-6), Some(CONTINUITY_WINDOW + CONTINUITY_SPAN));
+        // Rising continuity (the seed sudden port's, 2x over 100 iterations) is one too.
+        let rising = |i: usize| 1e-2 * 2f64.powf(i as f64 / 100.0);
+        assert_eq!(
+            run(&rising, 1e-6),
+            Some(CONTINUITY_WINDOW + CONTINUITY_SPAN)
+        );
+        // Momentum above the plateau tolerance: no plateau (the stall window decides).
+        assert_eq!(run(&noisy, 1e-3), None);
+        // Falling by 10 % per 100 iterations with the same noise: converging slowly, never a
+        // plateau in the 1 000 iterations run (the stall window may end it; not looked at here).
+        let falling = |i: usize| noisy(i) * 0.9f64.powf(i as f64 / 100.0);
+        assert_eq!(run(&falling, 1e-6), None);
     }
 
     #[test]

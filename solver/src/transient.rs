@@ -14,12 +14,13 @@ use crate::flow::{Flow, Residuals, TimeLevels};
 use crate::monitor::Sample;
 use crate::pressure;
 use crate::simple::SimpleSolver;
+use crate::statistics::{self, MeanInterval};
 use crate::terms::ddt::TimeScheme;
 use crate::u_eqn::Inertia;
 use geometry::{R, Z};
 use serde::Serialize;
 
-/// Controls of the time loop.
+/// Controls of one time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeControls {
     /// Time step, s.
@@ -32,43 +33,68 @@ pub struct TimeControls {
     pub relax_u: f64,
     /// Turbulence relaxation of the outer iterations.
     pub relax_turbulence: f64,
-    /// Steps the loop may take at most.
-    pub max_steps: usize,
-    /// Steps per block: the means of the last two blocks are compared.
-    pub block_steps: usize,
-    /// Whole periods each block must hold before its mean counts.
-    pub min_periods: usize,
-    /// Relative change of the block means (of dp_total and the force) that counts as settled.
-    pub mean_tolerance: f64,
+    /// Turbulence solved on the last outer iteration of a step only (pimpleFoam's
+    /// `turbOnFinalIterOnly`, its default): the earlier ones couple momentum and pressure.
+    pub turbulence_on_final_only: bool,
 }
 
-/// Largest cell Courant number of the automatic time step: the jet's vortices move at most one
-/// cell a step, which the second-order implicit scheme follows without visible damping.
-pub const COURANT_TIME: f64 = 1.0;
+/// When the time loop's means are known well enough.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AverageStop {
+    /// Steps the loop may take at most.
+    pub max_steps: usize,
+    /// Steps between two looks at the means' confidence intervals.
+    pub check_steps: usize,
+    /// The loop stops when the 95 % half-width of the mean of dp_total and of the port force,
+    /// each relative to its mean, is below this.
+    pub mean_tolerance: f64,
+    /// Whole periods of dp_total the averaging window must hold for a dominant frequency.
+    pub min_periods: usize,
+}
 
-impl TimeControls {
-    /// Controls for `flow` on `solver`'s mesh: the step of [`COURANT_TIME`], blocks of 400 steps
-    /// (a few shedding periods at a Strouhal number of 0.1-0.5 on the port's scale), at most twice
-    /// the settings' `max_iterations` steps (10 blocks by default: the 35 time-averaged points of
-    /// the geometry battery settled within 7) of at most 10 outer iterations each.
-    pub fn for_flow(solver: &SimpleSolver, flow: &Flow) -> TimeControls {
-        TimeControls {
-            dt_s: courant_step(solver, flow, COURANT_TIME),
-            outer_correctors: 10,
-            outer_tolerance: 1e-3,
-            relax_u: 0.9,
-            relax_turbulence: 0.9,
-            max_steps: 2 * solver.settings.max_iterations,
-            block_steps: 400,
+impl AverageStop {
+    /// The settings' stop: the means known to `integral_tolerance` (the steady loop's settled
+    /// integrals hold the same bound), within twice `max_iterations` steps.
+    pub fn for_settings(settings: &crate::settings::SolverSettings) -> AverageStop {
+        AverageStop {
+            max_steps: 2 * settings.max_iterations,
+            check_steps: 10,
+            mean_tolerance: settings.integral_tolerance,
             min_periods: 3,
-            // 1 %: well inside the 3 % the steady answers agree with simpleFoam to.
-            mean_tolerance: 1e-2,
         }
     }
 }
 
-/// The step at which the largest cell Courant number `dt sum_f |phi_f| / (2 rho V)` is `courant`.
-pub fn courant_step(solver: &SimpleSolver, flow: &Flow, courant: f64) -> f64 {
+/// Cell Courant number of the automatic time step, reached over [`COURANT_VOLUME_FRACTION`] of the
+/// fluid: the flow moves at most one cell a step there.
+pub const COURANT_TIME: f64 = 1.0;
+/// The fraction of the fluid's volume held to [`COURANT_TIME`]: the rest is the port bore's
+/// finest cells, where the implicit backward scheme runs at a few times that (measured on the
+/// seed sudden port with SST: the time mean moved 0.04 % from 1e-4 s to 4e-4 s, the largest
+/// cell Courant number's step being 9.2e-7 s).
+pub const COURANT_VOLUME_FRACTION: f64 = 0.95;
+/// Outer iterations of a step at most: two relaxed and the unrelaxed last; two in all moved the
+/// seed sudden port's time mean by 0.3 %, three by 0.03 %.
+pub const OUTER_CORRECTORS: usize = 3;
+
+impl TimeControls {
+    /// Controls for `flow` on `solver`'s mesh: the step of [`COURANT_TIME`] over
+    /// [`COURANT_VOLUME_FRACTION`] of the fluid and [`OUTER_CORRECTORS`] outer iterations.
+    pub fn for_flow(solver: &SimpleSolver, flow: &Flow) -> TimeControls {
+        TimeControls {
+            dt_s: courant_step(solver, flow, COURANT_TIME, COURANT_VOLUME_FRACTION),
+            outer_correctors: OUTER_CORRECTORS,
+            outer_tolerance: 1e-3,
+            relax_u: 0.9,
+            relax_turbulence: 0.9,
+            turbulence_on_final_only: true,
+        }
+    }
+}
+
+/// The step at which the cell Courant number `dt sum_f |phi_f| / (2 rho V)` is at most `courant`
+/// in the cells that hold `volume_fraction` of the fluid's volume, the slowest first (1: all cells).
+pub fn courant_step(solver: &SimpleSolver, flow: &Flow, courant: f64, volume_fraction: f64) -> f64 {
     let mesh = &solver.mesh;
     let g = &mesh.mesh;
     let rho = solver.fluid.density_kg_m3;
@@ -80,9 +106,21 @@ pub fn courant_step(solver: &SimpleSolver, flow: &Flow, courant: f64) -> f64 {
     for (b, o) in mesh.boundary_faces() {
         out[o] += flow.phi[mesh.n_internal() + b].abs();
     }
-    let rate = (0..g.n_cells())
-        .map(|i| out[i] / (2.0 * rho * g.cell_volume[i]))
-        .fold(0.0f64, f64::max);
+    // (Courant number per second, volume) of each cell, slowest first.
+    let mut rates: Vec<(f64, f64)> = (0..g.n_cells())
+        .map(|i| (out[i] / (2.0 * rho * g.cell_volume[i]), g.cell_volume[i]))
+        .collect();
+    rates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = rates.iter().map(|r| r.1).sum();
+    let mut held = 0.0;
+    let mut rate = rates.last().map_or(0.0, |r| r.0);
+    for (r, v) in &rates {
+        held += v;
+        if held >= volume_fraction * total * (1.0 - 1e-12) {
+            rate = *r;
+            break;
+        }
+    }
     courant / rate.max(1e-300)
 }
 
@@ -95,22 +133,31 @@ pub struct TimeAverage {
     pub dt_s: f64,
     /// Simulated time, s.
     pub time_s: f64,
-    /// Dominant frequency of dp_total, Hz (`None` when the flow settled to a steady state).
+    /// Steps of the averaging window (the last ones; those before are the start-up transient).
+    pub averaged_steps: usize,
+    /// Dominant frequency of dp_total over the window, Hz (`None` with fewer than the stop's
+    /// whole periods: the flow settled to a steady or irregular state).
     pub dominant_frequency_hz: Option<f64>,
-    /// Whole periods in the averaging block.
+    /// Whole periods of dp_total in the window.
     pub periods: usize,
-    /// dp_total over the averaging block, Pa.
+    /// dp_total over the window, Pa.
     pub dp_total_pa: CycleStats,
-    /// Port force over the averaging block, N.
+    /// Port force over the window, N.
     pub force_z_n: CycleStats,
-    /// True when the block means settled; false when the step budget ran out first.
+    /// The mean of dp_total with its 95 % confidence interval, Pa (`None` when the window was too
+    /// short for independent batches).
+    pub dp_total_interval: Option<MeanInterval>,
+    /// The mean of the port force with its 95 % confidence interval, N.
+    pub force_z_interval: Option<MeanInterval>,
+    /// True when both means are known to the stop's tolerance; false when the step budget ran
+    /// out first.
     pub settled: bool,
 }
 
-/// The time loop's result: the mean flow of the last block and the statistics.
+/// The time loop's result: the mean flow of the averaging window and the statistics.
 #[derive(Debug, Clone)]
 pub struct TransientSolution {
-    /// Time mean of the flow over the last block.
+    /// Time mean of the flow over the averaging window.
     pub mean_flow: Flow,
     /// The statistics.
     pub average: TimeAverage,
@@ -124,7 +171,8 @@ pub struct TransientSolution {
 
 impl SimpleSolver {
     /// One time step of `dt_s` from `levels`: outer iterations until the residuals fall below
-    /// the tolerance (the last one unrelaxed); returns their residuals.
+    /// the tolerance (the last one unrelaxed); returns their residuals. With the turbulence on
+    /// the last iteration only, every iteration of the step carries that one solve's residuals.
     pub fn time_step(
         &mut self,
         flow: &mut Flow,
@@ -133,7 +181,7 @@ impl SimpleSolver {
         controls: &TimeControls,
         first_iteration: usize,
     ) -> Result<Vec<Residuals>, SolverError> {
-        let mut out = Vec::new();
+        let mut out: Vec<Residuals> = Vec::new();
         let mut final_pass = false;
         for outer in 0..controls.outer_correctors {
             let alpha = if final_pass { 1.0 } else { controls.relax_u };
@@ -143,11 +191,13 @@ impl SimpleSolver {
                 alpha,
                 levels,
             };
-            let r = self.iterate(
+            let turbulence = final_pass || !controls.turbulence_on_final_only;
+            let r = self.iterate_outer(
                 flow,
                 first_iteration + outer,
                 inertia,
                 controls.relax_turbulence,
+                turbulence,
             )?;
             out.push(r);
             if final_pass {
@@ -156,15 +206,22 @@ impl SimpleSolver {
             final_pass =
                 r.max() < controls.outer_tolerance || outer + 2 == controls.outer_correctors;
         }
+        if controls.turbulence_on_final_only {
+            if let Some(last) = out.last().map(|r| r.turbulence) {
+                out.iter_mut().for_each(|r| r.turbulence = last);
+            }
+        }
         Ok(out)
     }
 
-    /// Marches `flow` in time until the block means of dp_total and the port force settle or the
-    /// step budget is spent; iterations are numbered on from `first_iteration`.
+    /// Marches `flow` in time until the means of dp_total and the port force are known to
+    /// `stop.mean_tolerance` or the step budget is spent; iterations are numbered on from
+    /// `first_iteration`.
     pub fn solve_transient(
         &mut self,
         mut flow: Flow,
         controls: &TimeControls,
+        stop: &AverageStop,
         first_iteration: usize,
         mut observe: impl FnMut(&Residuals),
     ) -> Result<TransientSolution, SolverError> {
@@ -175,12 +232,10 @@ impl SimpleSolver {
         let mut steps: Vec<Sample> = Vec::new();
         let mut times: Vec<f64> = Vec::new();
         let mut levels = self.levels_of(&flow, None);
-        let mut sum = MeanFlow::new(&flow);
+        let mut window = WindowMean::new(&flow, stop.check_steps.max(1));
         let mut iteration = first_iteration;
-        let mut previous_block: Option<[CycleStats; 2]> = None;
-        let mut last_block: Option<(Flow, BlockStats, usize)> = None;
-        let mut settled = false;
-        for step in 1..=controls.max_steps {
+        let mut means = None;
+        for step in 1..=stop.max_steps {
             // The first step has no level n-1: implicit Euler.
             let scheme = if step == 1 {
                 TimeScheme::Euler
@@ -212,46 +267,35 @@ impl SimpleSolver {
             steps.push(sample);
             times.push(step as f64 * controls.dt_s);
             levels = self.levels_of(&flow, Some(levels));
-            sum.add(&flow);
-            if step % controls.block_steps == 0 {
-                let from = steps.len() - controls.block_steps;
-                let stats = block_statistics(&times[from..], &steps[from..], controls.min_periods)
-                    .unwrap_or_else(|| steady_statistics(&steps[from..]));
-                let change = previous_block.map(|previous| {
-                    (0..2)
-                        .map(|q| {
-                            let now = stats.0[q];
-                            let scale = now.mean.abs().max(now.amplitude()).max(1e-300);
-                            (now.mean - previous[q].mean).abs() / scale
-                        })
-                        .fold(0.0, f64::max)
-                });
-                previous_block = Some(stats.0);
-                last_block = Some((sum.take(), stats, step));
-                if change.is_some_and(|c| c < controls.mean_tolerance) {
-                    settled = true;
+            window.add(&flow);
+            if step % stop.check_steps.max(1) == 0 || step == stop.max_steps {
+                let m = Means::of(&steps);
+                let known = m.known_to(stop.mean_tolerance);
+                means = Some(m);
+                if known {
                     break;
                 }
             }
         }
-        let (mean_flow, stats, step_count) = match last_block {
-            Some(block) => block,
-            None => {
-                let stats = steady_statistics(&steps);
-                (flow, stats, steps.len())
-            }
-        };
-        let ([dp, force], periods, frequency) = stats;
+        let means = means.unwrap_or_else(|| Means::of(&steps));
+        let settled = means.known_to(stop.mean_tolerance);
+        let from = means.from;
+        let stats = window_statistics(&times[from..], &steps[from..], &means, stop.min_periods);
+        let (stats, periods, frequency) = stats;
+        let [dp, force] = stats;
         Ok(TransientSolution {
-            mean_flow,
+            mean_flow: window.mean_from(from),
             average: TimeAverage {
-                time_steps: step_count,
+                time_steps: steps.len(),
                 dt_s: controls.dt_s,
-                time_s: step_count as f64 * controls.dt_s,
+                time_s: steps.len() as f64 * controls.dt_s,
+                averaged_steps: steps.len() - from,
                 dominant_frequency_hz: frequency,
                 periods,
                 dp_total_pa: dp,
                 force_z_n: force,
+                dp_total_interval: means.intervals[0],
+                force_z_interval: means.intervals[1],
                 settled,
             },
             history,
@@ -296,31 +340,65 @@ impl SimpleSolver {
     }
 }
 
-/// Whole-period statistics of a block: ([dp_total, force], periods, frequency); `None` when
-/// dp_total does not complete `min_periods` periods in it.
-type BlockStats = ([CycleStats; 2], usize, Option<f64>);
+/// The means of dp_total and the port force over the same window: the steps after the longer of
+/// their two MSER-5 transients.
+struct Means {
+    /// The window's first step (0-based).
+    from: usize,
+    /// [dp_total, force] with their intervals (`None`: batches too short to be independent).
+    intervals: [Option<MeanInterval>; 2],
+}
 
-fn block_statistics(t: &[f64], s: &[Sample], min_periods: usize) -> Option<BlockStats> {
-    let dp: Vec<f64> = s.iter().map(|x| x.dp_total_pa).collect();
-    let force: Vec<f64> = s.iter().map(|x| x.force_z_n).collect();
-    let (dp_stats, periods, period) = whole_periods(t, &dp)?;
-    if periods < min_periods {
-        return None;
+impl Means {
+    fn of(steps: &[Sample]) -> Means {
+        let dp: Vec<f64> = steps.iter().map(|x| x.dp_total_pa).collect();
+        let force: Vec<f64> = steps.iter().map(|x| x.force_z_n).collect();
+        let cut = statistics::mser5_truncation(&dp).max(statistics::mser5_truncation(&force));
+        let intervals = [
+            statistics::batch_means(&dp, cut),
+            statistics::batch_means(&force, cut),
+        ];
+        // Both intervals use the same last samples; without one, the window is all after the cut.
+        let from = intervals
+            .iter()
+            .flatten()
+            .map(|i| steps.len() - i.samples)
+            .max()
+            .unwrap_or(cut.min(steps.len().saturating_sub(1)));
+        Means { from, intervals }
     }
-    // The force over the same whole periods of dp_total: its own crossings may differ by a phase.
-    let (force_stats, _, _) =
-        whole_periods(t, &force).unwrap_or((steady_stats(&force), periods, period));
-    Some(([dp_stats, force_stats], periods, Some(1.0 / period)))
+
+    fn known_to(&self, tolerance: f64) -> bool {
+        self.intervals
+            .iter()
+            .all(|i| i.is_some_and(|i| i.relative_half_width() < tolerance))
+    }
 }
 
-/// Mean and range of the samples of a block without a period.
-fn steady_statistics(s: &[Sample]) -> BlockStats {
+/// Statistics of the window: ([dp_total, force], whole periods, dominant frequency). The means
+/// are the window's (those of the intervals when there are intervals); the range that of the
+/// whole periods of dp_total when it completes `min_periods` of them, else of all the window.
+type WindowStats = ([CycleStats; 2], usize, Option<f64>);
+
+fn window_statistics(t: &[f64], s: &[Sample], means: &Means, min_periods: usize) -> WindowStats {
     let dp: Vec<f64> = s.iter().map(|x| x.dp_total_pa).collect();
     let force: Vec<f64> = s.iter().map(|x| x.force_z_n).collect();
-    ([steady_stats(&dp), steady_stats(&force)], 0, None)
+    let mut stats = [range_of(&dp), range_of(&force)];
+    for (q, i) in stats.iter_mut().zip(&means.intervals) {
+        if let Some(i) = i {
+            q.mean = i.mean;
+        }
+    }
+    match whole_periods(t, &dp) {
+        Some((_, periods, period)) if periods >= min_periods => {
+            (stats, periods, Some(1.0 / period))
+        }
+        _ => (stats, 0, None),
+    }
 }
 
-fn steady_stats(x: &[f64]) -> CycleStats {
+/// Mean and range of samples.
+fn range_of(x: &[f64]) -> CycleStats {
     let n = x.len().max(1) as f64;
     CycleStats {
         mean: x.iter().sum::<f64>() / n,
@@ -329,42 +407,87 @@ fn steady_stats(x: &[f64]) -> CycleStats {
     }
 }
 
-/// The running sum of the flow over a block, for its time mean.
-struct MeanFlow {
-    sum: Flow,
-    count: usize,
+/// The running sums of the flow in chunks of steps, for the time mean over a window that starts
+/// where the series' transient ends (known only at the stop). Adjacent chunks merge in pairs
+/// when there are more than [`MAX_CHUNKS`], so memory stays bounded and a window's start falls
+/// at most one chunk (at most 2/[`MAX_CHUNKS`] of the run) late.
+struct WindowMean {
+    /// (first step, steps, sum) of each closed chunk.
+    chunks: Vec<(usize, usize, Flow)>,
+    /// The open chunk.
+    open: (usize, usize, Flow),
+    chunk_steps: usize,
+    steps: usize,
 }
 
-impl MeanFlow {
-    fn new(flow: &Flow) -> MeanFlow {
-        let mut sum = flow.clone();
-        scale_flow(&mut sum, 0.0);
-        MeanFlow { sum, count: 0 }
+/// Closed chunks kept at most before pairs merge.
+const MAX_CHUNKS: usize = 64;
+
+impl WindowMean {
+    fn new(flow: &Flow, chunk_steps: usize) -> WindowMean {
+        let mut zero = flow.clone();
+        scale_flow(&mut zero, 0.0);
+        WindowMean {
+            chunks: Vec::new(),
+            open: (0, 0, zero),
+            chunk_steps,
+            steps: 0,
+        }
     }
 
     fn add(&mut self, flow: &Flow) {
-        let s = &mut self.sum;
-        for c in [Z, R] {
-            add_to(&mut s.u[c].internal, &flow.u[c].internal);
-            add_to(&mut s.u[c].boundary, &flow.u[c].boundary);
+        add_flow(&mut self.open.2, flow);
+        self.open.1 += 1;
+        self.steps += 1;
+        if self.open.1 == self.chunk_steps {
+            let mut zero = self.open.2.clone();
+            scale_flow(&mut zero, 0.0);
+            let closed = std::mem::replace(&mut self.open, (self.steps, 0, zero));
+            self.chunks.push(closed);
         }
-        add_to(&mut s.p.internal, &flow.p.internal);
-        add_to(&mut s.p.boundary, &flow.p.boundary);
-        add_to(&mut s.phi, &flow.phi);
-        if let (Some(sk), Some(fk)) = (s.k.as_mut(), flow.k.as_ref()) {
-            add_to(&mut sk.internal, &fk.internal);
-            add_to(&mut sk.boundary, &fk.boundary);
+        if self.chunks.len() > MAX_CHUNKS {
+            let pairs = std::mem::take(&mut self.chunks);
+            let mut it = pairs.into_iter();
+            while let Some((first, n, mut sum)) = it.next() {
+                match it.next() {
+                    Some((_, m, other)) => {
+                        add_flow(&mut sum, &other);
+                        self.chunks.push((first, n + m, sum));
+                    }
+                    None => self.chunks.push((first, n, sum)),
+                }
+            }
+            self.chunk_steps *= 2;
         }
-        self.count += 1;
     }
 
-    /// The mean so far; the sum starts again.
-    fn take(&mut self) -> Flow {
-        let mut mean = self.sum.clone();
-        scale_flow(&mut mean, 1.0 / self.count.max(1) as f64);
-        scale_flow(&mut self.sum, 0.0);
-        self.count = 0;
+    /// The time mean of the steps from the first chunk that starts at or after `from` (0-based).
+    fn mean_from(&self, from: usize) -> Flow {
+        let mut mean = self.open.2.clone();
+        let mut count = self.open.1;
+        for (first, n, sum) in &self.chunks {
+            if *first >= from {
+                add_flow(&mut mean, sum);
+                count += n;
+            }
+        }
+        scale_flow(&mut mean, 1.0 / count.max(1) as f64);
         mean
+    }
+}
+
+/// `s += flow` on every field a mean is taken of.
+fn add_flow(s: &mut Flow, flow: &Flow) {
+    for c in [Z, R] {
+        add_to(&mut s.u[c].internal, &flow.u[c].internal);
+        add_to(&mut s.u[c].boundary, &flow.u[c].boundary);
+    }
+    add_to(&mut s.p.internal, &flow.p.internal);
+    add_to(&mut s.p.boundary, &flow.p.boundary);
+    add_to(&mut s.phi, &flow.phi);
+    if let (Some(sk), Some(fk)) = (s.k.as_mut(), flow.k.as_ref()) {
+        add_to(&mut sk.internal, &fk.internal);
+        add_to(&mut sk.boundary, &fk.boundary);
     }
 }
 
