@@ -219,7 +219,14 @@ fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
         .replace("downstream_length = 0.01", "downstream_length = 0.02")
         .replace("velocity = 0.15", "velocity = 0.25");
     let case = Case::from_toml(&text).unwrap();
-    let s = pipeline::solve(&case, 0.25, |_| {}).unwrap().summary;
+    let solved = pipeline::solve(&case, 0.25, |_| {}).unwrap();
+    // history.csv's clock runs on through the time loop: wall time never goes back.
+    let seconds: Vec<f64> = solved.solution.samples.iter().map(|x| x.seconds).collect();
+    assert!(
+        seconds.windows(2).all(|w| w[1] >= w[0]),
+        "history's seconds go back"
+    );
+    let s = solved.summary;
     assert_eq!(
         s.convergence,
         Convergence::TimeAveraged,

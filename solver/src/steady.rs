@@ -217,8 +217,14 @@ impl SimpleSolver {
                 let controls = TimeControls::for_flow(self, &flow);
                 let average_stop = AverageStop::for_settings(&self.settings);
                 let first = record.history.len() + 1;
-                let t =
+                let offset = record.start.elapsed().as_secs_f64();
+                let mut t =
                     self.solve_transient(flow, &controls, &average_stop, first, &mut observe)?;
+                // The time loop's clock starts at zero; the record's runs from the solve's start.
+                t.samples.iter_mut().for_each(|s| s.seconds += offset);
+                t.time_series
+                    .iter_mut()
+                    .for_each(|(_, s)| s.seconds += offset);
                 record.history.extend(t.history);
                 record.samples.extend(t.samples);
                 flow = t.mean_flow;
