@@ -416,6 +416,8 @@ fn summarise(
                 force_z_n: t.force_z_n.signed(sign),
                 dp_total_interval: t.dp_total_interval.map(|i| i.signed(sign)),
                 force_z_interval: t.force_z_interval.map(|i| i.signed(sign)),
+                dp_total_drift: t.dp_total_drift.map(|d| d.signed(sign)),
+                force_z_drift: t.force_z_drift.map(|d| d.signed(sign)),
                 ..t
             }),
         velocity_m_s: v,

@@ -22,6 +22,9 @@ const T_975_9: f64 = 2.262;
 const Z_95: f64 = 1.645;
 /// Fewest samples per test batch.
 const MIN_BATCH: usize = 5;
+/// Fewest samples of a drift: two halves of the 400 time steps whose block means the time loop
+/// compared before the batch-means interval.
+pub const DRIFT_SAMPLES: usize = 400;
 
 /// The mean of a series with its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -134,6 +137,59 @@ pub fn batch_means(x: &[f64], from: usize) -> Option<MeanInterval> {
     })
 }
 
+/// How far a series still moves: the means of the two halves of its last samples. No confidence
+/// interval, but what a series too correlated for one (a slow approach to a steady state) says.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Drift {
+    /// The mean of the samples used.
+    pub mean: f64,
+    /// The mean of the second half less that of the first.
+    pub change: f64,
+    /// Leading samples left out.
+    pub truncated: usize,
+    /// Samples used.
+    pub samples: usize,
+}
+
+impl Drift {
+    /// The change relative to the mean's magnitude.
+    pub fn relative_change(&self) -> f64 {
+        if self.change == 0.0 {
+            0.0
+        } else {
+            self.change.abs() / self.mean.abs()
+        }
+    }
+
+    /// The drift of `sign x` for `sign` = +1 or -1.
+    pub fn signed(self, sign: f64) -> Drift {
+        Drift {
+            mean: sign.signum() * self.mean,
+            change: sign.signum() * self.change,
+            ..self
+        }
+    }
+}
+
+/// The drift of `x[from..]` (an even number of its last samples); `None` with fewer than
+/// [`DRIFT_SAMPLES`].
+pub fn drift(x: &[f64], from: usize) -> Option<Drift> {
+    let tail = &x[from.min(x.len())..];
+    let half = tail.len() / 2;
+    if 2 * half < DRIFT_SAMPLES {
+        return None;
+    }
+    let used = &tail[tail.len() - 2 * half..];
+    let mean_of = |c: &[f64]| c.iter().sum::<f64>() / c.len() as f64;
+    let (first, second) = (mean_of(&used[..half]), mean_of(&used[half..]));
+    Some(Drift {
+        mean: 0.5 * (first + second),
+        change: second - first,
+        truncated: x.len() - used.len(),
+        samples: used.len(),
+    })
+}
+
 /// The mean of `x` after its MSER-5 transient, with its interval (see [`batch_means`]).
 pub fn stationary_mean(x: &[f64]) -> Option<MeanInterval> {
     batch_means(x, mser5_truncation(x))
@@ -235,6 +291,17 @@ mod tests {
         }
         let coverage = covered as f64 / trials as f64;
         assert!(trials > 150 && coverage > 0.9, "{covered} of {trials}");
+    }
+
+    #[test]
+    fn the_drift_of_a_line_is_half_its_rise() {
+        // A line's halves' means lie half its rise apart; too few samples: none.
+        let line: Vec<f64> = (0..1000).map(|t| 1.0 + 1e-6 * t as f64).collect();
+        let d = drift(&line, 200).expect("800 samples");
+        assert!((d.mean - (1.0 + 1e-6 * 599.5)).abs() < 1e-12);
+        assert!((d.change - 4e-4).abs() < 1e-12, "{}", d.change);
+        assert_eq!((d.truncated, d.samples), (200, 800));
+        assert!(drift(&line, 700).is_none());
     }
 
     #[test]

@@ -14,7 +14,7 @@ use crate::flow::{Flow, Residuals, TimeLevels};
 use crate::monitor::Sample;
 use crate::pressure;
 use crate::simple::SimpleSolver;
-use crate::statistics::{self, MeanInterval};
+use crate::statistics::{self, Drift, MeanInterval};
 use crate::terms::ddt::TimeScheme;
 use crate::u_eqn::Inertia;
 use geometry::{R, Z};
@@ -149,8 +149,13 @@ pub struct TimeAverage {
     pub dp_total_interval: Option<MeanInterval>,
     /// The mean of the port force with its 95 % confidence interval, N.
     pub force_z_interval: Option<MeanInterval>,
-    /// True when both means are known to the stop's tolerance; false when the step budget ran
-    /// out first.
+    /// Without intervals (the series too correlated for them: a slow approach to a steady state),
+    /// the change of dp_total between the means of the window's halves, Pa.
+    pub dp_total_drift: Option<Drift>,
+    /// The same of the port force, N.
+    pub force_z_drift: Option<Drift>,
+    /// True when both means are known to the stop's tolerance (by their intervals or, without
+    /// them, by a drift below it); false when the step budget ran out first.
     pub settled: bool,
 }
 
@@ -294,8 +299,10 @@ impl SimpleSolver {
                 periods,
                 dp_total_pa: dp,
                 force_z_n: force,
-                dp_total_interval: means.intervals[0],
-                force_z_interval: means.intervals[1],
+                dp_total_interval: means.intervals[0].filter(|_| means.drifts.is_none()),
+                force_z_interval: means.intervals[1].filter(|_| means.drifts.is_none()),
+                dp_total_drift: means.drifts.map(|d| d[0]),
+                force_z_drift: means.drifts.map(|d| d[1]),
                 settled,
             },
             history,
@@ -347,9 +354,14 @@ struct Means {
     from: usize,
     /// [dp_total, force] with their intervals (`None`: batches too short to be independent).
     intervals: [Option<MeanInterval>; 2],
+    /// [dp_total, force] drifts over the window when there are no intervals.
+    drifts: Option<[Drift; 2]>,
 }
 
 impl Means {
+    /// The means of `steps` after their transient, with their batch-means intervals; when the
+    /// batches are too correlated for an interval (a slow approach to a steady state), with the
+    /// drift between the halves of the window instead.
     fn of(steps: &[Sample]) -> Means {
         let dp: Vec<f64> = steps.iter().map(|x| x.dp_total_pa).collect();
         let force: Vec<f64> = steps.iter().map(|x| x.force_z_n).collect();
@@ -358,20 +370,45 @@ impl Means {
             statistics::batch_means(&dp, cut),
             statistics::batch_means(&force, cut),
         ];
-        // Both intervals use the same last samples; without one, the window is all after the cut.
-        let from = intervals
-            .iter()
-            .flatten()
-            .map(|i| steps.len() - i.samples)
-            .max()
-            .unwrap_or(cut.min(steps.len().saturating_sub(1)));
-        Means { from, intervals }
+        // Both intervals use the same last samples, as do both drifts.
+        let drifts = match intervals {
+            [Some(_), Some(_)] => None,
+            _ => statistics::drift(&dp, cut)
+                .zip(statistics::drift(&force, cut))
+                .map(|(a, b)| [a, b]),
+        };
+        let from = match (intervals, drifts) {
+            ([Some(a), Some(b)], _) => steps.len() - a.samples.max(b.samples),
+            (_, Some([d, _])) => steps.len() - d.samples,
+            _ => cut.min(steps.len().saturating_sub(1)),
+        };
+        Means {
+            from,
+            intervals,
+            drifts,
+        }
     }
 
+    /// Both means known to `tolerance`: by their intervals, or, without them, by a drift between
+    /// the window's halves below it.
     fn known_to(&self, tolerance: f64) -> bool {
-        self.intervals
+        let by_intervals = self
+            .intervals
             .iter()
-            .all(|i| i.is_some_and(|i| i.relative_half_width() < tolerance))
+            .all(|i| i.is_some_and(|i| i.relative_half_width() < tolerance));
+        let by_drift = self
+            .drifts
+            .is_some_and(|d| d.iter().all(|d| d.relative_change() < tolerance));
+        by_intervals || by_drift
+    }
+
+    /// The window's mean of quantity `q` (0: dp_total, 1: force), if there is one to report.
+    fn mean(&self, q: usize) -> Option<f64> {
+        match (self.intervals[q], self.drifts) {
+            (Some(i), _) if self.drifts.is_none() => Some(i.mean),
+            (_, Some(d)) => Some(d[q].mean),
+            _ => None,
+        }
     }
 }
 
@@ -384,9 +421,9 @@ fn window_statistics(t: &[f64], s: &[Sample], means: &Means, min_periods: usize)
     let dp: Vec<f64> = s.iter().map(|x| x.dp_total_pa).collect();
     let force: Vec<f64> = s.iter().map(|x| x.force_z_n).collect();
     let mut stats = [range_of(&dp), range_of(&force)];
-    for (q, i) in stats.iter_mut().zip(&means.intervals) {
-        if let Some(i) = i {
-            q.mean = i.mean;
+    for (q, stat) in stats.iter_mut().enumerate() {
+        if let Some(m) = means.mean(q) {
+            stat.mean = m;
         }
     }
     match whole_periods(t, &dp) {

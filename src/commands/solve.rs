@@ -84,7 +84,7 @@ pub fn solve_case(
     if let Some(t) = &s.time_average {
         eprintln!(
             "note: time loop: {} steps of {:.3e} s; dp_total {:.6e} Pa (min {:.6e}, max {:.6e}), F_z {:.6e} N \
-             (min {:.6e}, max {:.6e}) over {}{}",
+             (min {:.6e}, max {:.6e}) over {}{}{}",
             t.time_steps,
             t.dt_s,
             t.dp_total_pa.mean,
@@ -94,8 +94,22 @@ pub fn solve_case(
             t.force_z_n.min,
             t.force_z_n.max,
             match t.dominant_frequency_hz {
-                Some(f) => format!("{} whole period(s), dominant frequency {f:.4} Hz", t.periods),
-                None => "the last block (no period)".to_string(),
+                Some(f) => format!(
+                    "the last {} steps, {} whole period(s), dominant frequency {f:.4} Hz",
+                    t.averaged_steps, t.periods
+                ),
+                None => format!("the last {} steps (no period)", t.averaged_steps),
+            },
+            match (&t.dp_total_interval, &t.force_z_interval, &t.dp_total_drift, &t.force_z_drift) {
+                (Some(a), Some(b), _, _) => format!(
+                    "; 95 % intervals +-{:.3e} Pa, +-{:.3e} N",
+                    a.half_width_95, b.half_width_95
+                ),
+                (_, _, Some(a), Some(b)) => format!(
+                    "; no interval (the series drifts): {:+.3e} Pa, {:+.3e} N between the window's halves",
+                    a.change, b.change
+                ),
+                _ => "; no interval".to_string(),
             },
             if t.settled { "" } else { "; the means had NOT settled" }
         );
