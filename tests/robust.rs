@@ -280,3 +280,47 @@ fn thin_gaps_behind_a_long_shallow_entry_cone_converge_from_the_default_start() 
         }
     }
 }
+
+#[test]
+fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplefoam() {
+    // The seed sudden port with k-omega SST on its y+ 0.5 mesh at 0.05 m/s: momentum and
+    // turbulence converge while continuity stays on a plateau (a stationary, not steady, flow).
+    // SIMPLEC hands it to the time loop without pseudo-transient continuation, and the time mean,
+    // known to integral_tolerance by its batch-means interval, lies within 1 % of simpleFoam's
+    // kOmegaSST on the same exported mesh (36 973 Pa, 742.2 N at its 500th iteration; BENCHMARKS.md
+    // section 1).
+    let text = portdamp::cases::EMBEDDED
+        .iter()
+        .find(|(f, _)| f.contains("sudden"))
+        .unwrap()
+        .1
+        .replace("model = \"k-epsilon\"", "model = \"k-omega-sst\"");
+    let case = Case::from_toml(&text).unwrap();
+    let s = pipeline::solve(&case, 0.05, |_| {}).unwrap().summary;
+    assert_eq!(
+        s.convergence,
+        Convergence::TimeAveraged,
+        "{:?}",
+        s.fallbacks
+    );
+    let reasons: Vec<&str> = s.fallbacks.iter().map(|f| f.reason.as_str()).collect();
+    assert_eq!(reasons.len(), 1, "{reasons:?}");
+    assert!(
+        reasons[0].starts_with("continuity on a plateau"),
+        "{reasons:?}"
+    );
+    let t = s.time_average.expect("time statistics");
+    let tolerance = case.solver.integral_tolerance;
+    for (i, mean, reference) in [
+        (t.dp_total_interval, s.dp_total_pa, 36_973.0),
+        (t.force_z_interval, s.force_z_n, 742.2),
+    ] {
+        let i = i.expect("a batch-means interval");
+        assert!(i.relative_half_width() < tolerance, "{i:?}");
+        assert_eq!(i.mean, mean);
+        assert!(
+            (mean / reference - 1.0).abs() < 0.01,
+            "{mean} against {reference}"
+        );
+    }
+}
