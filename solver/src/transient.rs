@@ -285,7 +285,13 @@ impl SimpleSolver {
         let means = means.unwrap_or_else(|| Means::of(&steps));
         let settled = means.known_to(stop.mean_tolerance);
         let from = means.from;
-        let stats = window_statistics(&times[from..], &steps[from..], &means, stop.min_periods);
+        let stats = window_statistics(
+            &times[from..],
+            &steps[from..],
+            &means,
+            stop.min_periods,
+            stop.mean_tolerance,
+        );
         let (stats, periods, frequency) = stats;
         let [dp, force] = stats;
         Ok(TransientSolution {
@@ -413,11 +419,20 @@ impl Means {
 }
 
 /// Statistics of the window: ([dp_total, force], whole periods, dominant frequency). The means
-/// are the window's (those of the intervals when there are intervals); the range that of the
-/// whole periods of dp_total when it completes `min_periods` of them, else of all the window.
+/// are the window's (those of the intervals or drifts when there are any), the ranges of all its
+/// steps. A dominant frequency is that of dp_total's whole periods when it completes
+/// `min_periods` of them with an amplitude of at least `tolerance` of its mean: a smaller swing
+/// is below what the stop resolves, and its mean crossings are noise (the seed sudden port with
+/// SST swings by 9e-4 and crosses its mean every five steps).
 type WindowStats = ([CycleStats; 2], usize, Option<f64>);
 
-fn window_statistics(t: &[f64], s: &[Sample], means: &Means, min_periods: usize) -> WindowStats {
+fn window_statistics(
+    t: &[f64],
+    s: &[Sample],
+    means: &Means,
+    min_periods: usize,
+    tolerance: f64,
+) -> WindowStats {
     let dp: Vec<f64> = s.iter().map(|x| x.dp_total_pa).collect();
     let force: Vec<f64> = s.iter().map(|x| x.force_z_n).collect();
     let mut stats = [range_of(&dp), range_of(&force)];
@@ -426,8 +441,9 @@ fn window_statistics(t: &[f64], s: &[Sample], means: &Means, min_periods: usize)
             stat.mean = m;
         }
     }
+    let swings = stats[0].amplitude() >= tolerance * stats[0].mean.abs();
     match whole_periods(t, &dp) {
-        Some((_, periods, period)) if periods >= min_periods => {
+        Some((_, periods, period)) if periods >= min_periods && swings => {
             (stats, periods, Some(1.0 / period))
         }
         _ => (stats, 0, None),
