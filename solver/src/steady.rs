@@ -105,7 +105,7 @@ const SNAPSHOT_EVERY: usize = 10;
 
 /// A state to go back to.
 #[derive(Debug, Clone)]
-struct Snapshot {
+pub(crate) struct Snapshot {
     iteration: usize,
     flow: Flow,
     turbulence: Option<TurbulenceState>,
@@ -525,7 +525,7 @@ impl SimpleSolver {
         x
     }
 
-    fn snapshot(&self, iteration: usize, flow: &Flow) -> Snapshot {
+    pub(crate) fn snapshot(&self, iteration: usize, flow: &Flow) -> Snapshot {
         Snapshot {
             iteration,
             flow: flow.clone(),
@@ -535,7 +535,7 @@ impl SimpleSolver {
         }
     }
 
-    fn restore(&mut self, s: &Snapshot, flow: &mut Flow) {
+    pub(crate) fn restore(&mut self, s: &Snapshot, flow: &mut Flow) {
         *flow = s.flow.clone();
         if let (Some(ke), Some(state)) = (self.turbulence.as_mut(), &s.turbulence) {
             ke.restore(state);

@@ -73,6 +73,9 @@ pub const COURANT_TIME: f64 = 1.0;
 /// seed sudden port with SST: the time mean moved 0.04 % from 1e-4 s to 4e-4 s, the largest
 /// cell Courant number's step being 9.2e-7 s).
 pub const COURANT_VOLUME_FRACTION: f64 = 0.95;
+/// Outer iterations a step may take after back-offs: those of the time loop before issue 33,
+/// which held a laminar central-differencing port with unrelaxed SIMPLE for 100 steps.
+pub const MAX_OUTER_CORRECTORS: usize = 10;
 /// Outer iterations of a step at most: two relaxed and the unrelaxed last; two in all moved the
 /// seed sudden port's time mean by 0.3 %, three by 0.03 %.
 pub const OUTER_CORRECTORS: usize = 3;
@@ -127,11 +130,11 @@ pub fn courant_step(solver: &SimpleSolver, flow: &Flow, courant: f64, volume_fra
 /// What a time-averaged answer is.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct TimeAverage {
-    /// Time steps taken.
+    /// Time steps taken (with those before a back-off).
     pub time_steps: usize,
     /// Time step, s.
     pub dt_s: f64,
-    /// Simulated time, s.
+    /// Simulated time, s (with that before a back-off).
     pub time_s: f64,
     /// Steps of the averaging window (the last ones; those before are the start-up transient).
     pub averaged_steps: usize,
@@ -240,14 +243,50 @@ impl SimpleSolver {
         let mut window = WindowMean::new(&flow, stop.check_steps.max(1));
         let mut iteration = first_iteration;
         let mut means = None;
-        for step in 1..=stop.max_steps {
-            // The first step has no level n-1: implicit Euler.
-            let scheme = if step == 1 {
+        let mut controls = *controls;
+        // The step of Courant 1 in every cell: where backing off ends.
+        let floor_s = courant_step(self, &flow, COURANT_TIME, 1.0).min(controls.dt_s);
+        let (mut euler, mut time_s, mut taken) = (true, 0.0, 0);
+        // What a back-off starts again from: the loop's own start (a step that fails has
+        // usually been going wrong for some steps).
+        let initial = self.snapshot(first_iteration, &flow);
+        for attempt in 1..=stop.max_steps {
+            // The first step (and the first after a back-off) has no level n-1: implicit Euler.
+            let scheme = if euler {
                 TimeScheme::Euler
             } else {
                 TimeScheme::Backward
             };
-            let rs = self.time_step(&mut flow, &levels, scheme, controls, iteration)?;
+            let backs_off =
+                controls.dt_s > floor_s || controls.outer_correctors < MAX_OUTER_CORRECTORS;
+            let rs = match self.time_step(&mut flow, &levels, scheme, &controls, iteration) {
+                Ok(rs) => rs,
+                Err(e) => match backs_off.then_some(&initial) {
+                    // The large step is the implicit scheme's to take, not a stability limit; when
+                    // a step fails the loop starts again from its own start at half the step and
+                    // twice the outer iterations, down to the step of Courant 1 in every cell and
+                    // up to MAX_OUTER_CORRECTORS, the series anew.
+                    Some(initial) => {
+                        self.restore(initial, &mut flow);
+                        self.previous = None;
+                        self.grad_u = None;
+                        controls.dt_s = (0.5 * controls.dt_s).max(floor_s);
+                        controls.outer_correctors =
+                            (2 * controls.outer_correctors).min(MAX_OUTER_CORRECTORS);
+                        levels = self.levels_of(&flow, None);
+                        euler = true;
+                        steps.clear();
+                        times.clear();
+                        window = WindowMean::new(&flow, stop.check_steps.max(1));
+                        continue;
+                    }
+                    None => return Err(e),
+                },
+            };
+            euler = false;
+            taken += 1;
+            time_s += controls.dt_s;
+            let step = steps.len() + 1;
             iteration += rs.len();
             for r in &rs {
                 observe(r);
@@ -270,10 +309,10 @@ impl SimpleSolver {
             }
             history.extend(rs);
             steps.push(sample);
-            times.push(step as f64 * controls.dt_s);
+            times.push(time_s);
             levels = self.levels_of(&flow, Some(levels));
             window.add(&flow);
-            if step % stop.check_steps.max(1) == 0 || step == stop.max_steps {
+            if step.is_multiple_of(stop.check_steps.max(1)) || attempt == stop.max_steps {
                 let m = Means::of(&steps);
                 let known = m.known_to(stop.mean_tolerance);
                 means = Some(m);
@@ -297,9 +336,9 @@ impl SimpleSolver {
         Ok(TransientSolution {
             mean_flow: window.mean_from(from),
             average: TimeAverage {
-                time_steps: steps.len(),
+                time_steps: taken,
                 dt_s: controls.dt_s,
-                time_s: steps.len() as f64 * controls.dt_s,
+                time_s,
                 averaged_steps: steps.len() - from,
                 dominant_frequency_hz: frequency,
                 periods,
