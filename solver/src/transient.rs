@@ -69,15 +69,16 @@ impl AverageStop {
 /// fluid: the flow moves at most one cell a step there.
 pub const COURANT_TIME: f64 = 1.0;
 /// The fraction of the fluid's volume held to [`COURANT_TIME`]: the rest is the port bore's
-/// finest cells, where the implicit backward scheme runs at a few times that (measured on the
-/// seed sudden port with SST: the time mean moved 0.04 % from 1e-4 s to 4e-4 s, the largest
-/// cell Courant number's step being 9.2e-7 s).
+/// finest cells, where the implicit backward scheme runs at a few times that (on the seed sudden
+/// port with SST the time mean moved 0.06 % from half to four times this step, 200 times the
+/// step of Courant 1 in every cell; BENCHMARKS.md section 1).
 pub const COURANT_VOLUME_FRACTION: f64 = 0.95;
 /// Outer iterations a step may take after back-offs: those of the time loop before issue 33,
 /// which held a laminar central-differencing port with unrelaxed SIMPLE for 100 steps.
 pub const MAX_OUTER_CORRECTORS: usize = 10;
-/// Outer iterations of a step at most: two relaxed and the unrelaxed last; two in all moved the
-/// seed sudden port's time mean by 0.3 %, three by 0.03 %.
+/// Outer iterations of a step at most: two relaxed and the unrelaxed last. On the seed sudden port
+/// with SST two in all were 0.37 % low, three within 0.015 % of five (steps converged to the outer
+/// tolerance; BENCHMARKS.md section 1).
 pub const OUTER_CORRECTORS: usize = 3;
 
 impl TimeControls {
@@ -344,8 +345,8 @@ impl SimpleSolver {
                 periods,
                 dp_total_pa: dp,
                 force_z_n: force,
-                dp_total_interval: means.intervals[0].filter(|_| means.drifts.is_none()),
-                force_z_interval: means.intervals[1].filter(|_| means.drifts.is_none()),
+                dp_total_interval: means.intervals.map(|i| i[0]),
+                force_z_interval: means.intervals.map(|i| i[1]),
                 dp_total_drift: means.drifts.map(|d| d[0]),
                 force_z_drift: means.drifts.map(|d| d[1]),
                 settled,
@@ -397,8 +398,8 @@ impl SimpleSolver {
 struct Means {
     /// The window's first step (0-based).
     from: usize,
-    /// [dp_total, force] with their intervals (`None`: batches too short to be independent).
-    intervals: [Option<MeanInterval>; 2],
+    /// [dp_total, force] with their intervals, when both have one (their batches independent).
+    intervals: Option<[MeanInterval; 2]>,
     /// [dp_total, force] drifts over the window when there are no intervals.
     drifts: Option<[Drift; 2]>,
 }
@@ -411,19 +412,18 @@ impl Means {
         let dp: Vec<f64> = steps.iter().map(|x| x.dp_total_pa).collect();
         let force: Vec<f64> = steps.iter().map(|x| x.force_z_n).collect();
         let cut = statistics::mser5_truncation(&dp).max(statistics::mser5_truncation(&force));
-        let intervals = [
-            statistics::batch_means(&dp, cut),
-            statistics::batch_means(&force, cut),
-        ];
         // Both intervals use the same last samples, as do both drifts.
+        let intervals = statistics::batch_means(&dp, cut)
+            .zip(statistics::batch_means(&force, cut))
+            .map(|(a, b)| [a, b]);
         let drifts = match intervals {
-            [Some(_), Some(_)] => None,
-            _ => statistics::drift(&dp, cut)
+            Some(_) => None,
+            None => statistics::drift(&dp, cut)
                 .zip(statistics::drift(&force, cut))
                 .map(|(a, b)| [a, b]),
         };
         let from = match (intervals, drifts) {
-            ([Some(a), Some(b)], _) => steps.len() - a.samples.max(b.samples),
+            (Some([i, _]), _) => steps.len() - i.samples,
             (_, Some([d, _])) => steps.len() - d.samples,
             _ => cut.min(steps.len().saturating_sub(1)),
         };
@@ -439,8 +439,7 @@ impl Means {
     fn known_to(&self, tolerance: f64) -> bool {
         let by_intervals = self
             .intervals
-            .iter()
-            .all(|i| i.is_some_and(|i| i.relative_half_width() < tolerance));
+            .is_some_and(|i| i.iter().all(|i| i.relative_half_width() < tolerance));
         let by_drift = self
             .drifts
             .is_some_and(|d| d.iter().all(|d| d.relative_change() < tolerance));
@@ -449,11 +448,9 @@ impl Means {
 
     /// The window's mean of quantity `q` (0: dp_total, 1: force), if there is one to report.
     fn mean(&self, q: usize) -> Option<f64> {
-        match (self.intervals[q], self.drifts) {
-            (Some(i), _) if self.drifts.is_none() => Some(i.mean),
-            (_, Some(d)) => Some(d[q].mean),
-            _ => None,
-        }
+        self.intervals
+            .map(|i| i[q].mean)
+            .or(self.drifts.map(|d| d[q].mean))
     }
 }
 
