@@ -425,6 +425,64 @@ impl Case {
         Case::from_raw(raw)
     }
 
+    /// The case of `text` solved with the RANS model `model` instead (the model spread of
+    /// `sweep --spread` and `run`): `flow.model` replaced and `mesh.first_cell_yplus` set to the
+    /// first-cell y+ that model's wall treatment is advised for (`WallRange::advised`: 50 for the
+    /// log-law k-epsilon, 0.5 for SST), so that each model is meshed for the range its own wall
+    /// treatment holds in and not for the other's; every other key stays. `key` names the option
+    /// that asked for it in the errors.
+    pub fn with_model(text: &str, model: &str, key: &str) -> Result<Case, anyhow::Error> {
+        let case = Case::from_toml(text)?;
+        let names: Vec<String> = solver::turbulence::MODELS
+            .iter()
+            .map(|m| format!("{:?}", m.name))
+            .collect();
+        let Some(entry) = solver::turbulence::model(model) else {
+            return Err(bad(
+                key,
+                format!("{model:?}"),
+                &format!("must be one of {}", names.join(", ")),
+            )
+            .into());
+        };
+        if case.flow.model == Model::Laminar {
+            return Err(bad(
+                key,
+                format!("{model:?}"),
+                "needs a turbulent case: flow.model is \"laminar\", whose flow no RANS model describes",
+            )
+            .into());
+        }
+        if case.flow.model == Model::Rans(entry.name) {
+            return Err(bad(
+                key,
+                format!("{model:?}"),
+                &format!(
+                    "must differ from the case's flow.model; one of {}",
+                    names.join(", ")
+                ),
+            )
+            .into());
+        }
+        let mut table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| toml_error("case file", text, &e))?;
+        if let Some(toml::Value::Table(flow)) = table.get_mut("flow") {
+            flow.insert("model".into(), toml::Value::String(entry.name.into()));
+        }
+        let mesh = table
+            .entry("mesh")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let toml::Value::Table(mesh) = mesh {
+            mesh.insert(
+                "first_cell_yplus".into(),
+                toml::Value::Float(entry.wall_yplus.advised),
+            );
+        }
+        let text = toml::to_string(&table).map_err(|e| anyhow::anyhow!("case file: {e}"))?;
+        Case::from_toml(&text)
+    }
+
     fn from_raw(raw: RawCase) -> Result<Case, anyhow::Error> {
         let name = raw
             .name

@@ -61,6 +61,11 @@ enum Command {
         /// only the rest.
         #[arg(long, conflicts_with = "force")]
         resume: bool,
+        /// Solve every velocity with this second turbulence model too (meshed for its own wall
+        /// treatment) and put its answer beside the case model's in damping.json
+        /// (`model_spread`): how far two models lie apart on this port.
+        #[arg(long, value_name = "MODEL")]
+        spread: Option<String>,
     },
     /// Overlay the damping tables of several sweep directories (figure E.24) and print their
     /// dp_total and c ratios to the first; writes compare-*.svg.
@@ -290,12 +295,14 @@ fn main() -> ExitCode {
             verify,
             force,
             resume,
+            spread,
         } => commands::sweep::run(
             &case,
             &out,
             commands::sweep::SweepOptions {
                 verify,
                 quiet,
+                spread,
                 existing: if resume {
                     Existing::Resume
                 } else {

@@ -1,6 +1,7 @@
 //! The turbulence models behind one registry: selection by name, and k-omega SST on fully
 //! developed pipe flow, its Darcy friction factor against Colebrook's smooth-pipe correlation.
 
+use portdamp::case::Case;
 use portdamp::pipeline;
 use portdamp::validate::measure::colebrook_smooth;
 use portdamp::validate::turbulent::{friction_factor, model_pipe_case, D};
@@ -143,4 +144,33 @@ fn the_two_layer_k_epsilon_answers_on_designer_ports_meshed_for_y_plus_1() {
             s.yplus_bore_mean
         );
     }
+}
+
+#[test]
+fn a_model_spread_meshes_the_second_model_for_its_own_wall_treatment() {
+    // An SST pipe meshed for y+ 0.5, spread to the log-law k-epsilon: the spread's case must mesh
+    // for the wall functions' log layer (y+ 30-100), where k-epsilon's developed friction lies
+    // within validate's 5 % of Colebrook; on SST's sublayer mesh the wall functions are 5-76 % off
+    // (BENCHMARKS.md section 7).
+    let (re, length_d) = (5e4, 30.0);
+    let u = re * 1.0e-6 / D;
+    let text = format!(
+        "name = \"spread-pipe\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[geometry]\nkind = \"pipe\"\n\
+         diameter = {D}\nlength = {}\n[flow]\nmodel = \"k-omega-sst\"\nvelocity = {u}\n\
+         turbulence_length_scale = {}\n[mesh]\nfirst_cell_yplus = 0.5\nradial_cells = 12\n",
+        length_d * D,
+        0.07 * D
+    );
+    let spread = Case::with_model(&text, "k-epsilon", "--spread").unwrap();
+    assert_eq!(spread.flow.model.name(), "k-epsilon");
+    let s = pipeline::solve(&spread, u, |_| {}).unwrap();
+    assert!(s.summary.converged);
+    let y = s.summary.yplus_bore_mean;
+    assert!((30.0..100.0).contains(&y), "spread's bore y+ {y:.2}");
+    let f = friction_factor(&s, u, length_d * D).unwrap();
+    let reference = colebrook_smooth(re);
+    assert!(
+        (f / reference - 1.0).abs() < 0.05,
+        "y+ {y:.1}: f {f:.5} against Colebrook {reference:.5}"
+    );
 }

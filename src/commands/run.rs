@@ -130,7 +130,7 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             .copied()
             .zip(result.points.iter().cloned())
             .collect();
-        let table = write_sweep(&case, &points, &[], None, &dir)?;
+        let table = write_sweep(&case, &points, &[], None, None, &dir)?;
         set.complete()?;
         held.push(set);
         sweep_report(&case, &result.points, &table, &dir);

@@ -353,6 +353,7 @@ pub fn write_sweep(
     points: &[(usize, Summary)],
     failed: &[f64],
     verified: Option<&[Option<solver::verification::Verification>]>,
+    spread: Option<&[Option<Summary>]>,
     out: &Path,
 ) -> anyhow::Result<table::DampingJson> {
     let summaries: Vec<Summary> = points.iter().map(|p| p.1.clone()).collect();
@@ -362,6 +363,11 @@ pub fn write_sweep(
     if let Some(v) = verified {
         for (row, v) in json.rows.iter_mut().zip(v) {
             row.damping_verification = Some(v.clone());
+        }
+    }
+    if let Some(spread) = spread {
+        for ((row, first), second) in json.rows.iter_mut().zip(&summaries).zip(spread) {
+            row.model_spread = Some(second.as_ref().map(|s| table::ModelSpread::of(first, s)));
         }
     }
     let entries: Vec<(f64, String)> = points
@@ -528,8 +534,36 @@ pub fn verify_points(
         .collect()
 }
 
+/// The answer of the `spread` case (the same case with another model) at each of `points` (their
+/// indices into `flow.velocities`, velocity order): `None` where its solve gave none (warned).
+/// Solved as a sweep of its own, its chains in parallel; nothing of it is written but the rows.
+pub fn spread_points(
+    spread: &Case,
+    points: &[(usize, Summary)],
+    quiet: bool,
+) -> anyhow::Result<Vec<Option<Summary>>> {
+    let indices: Vec<usize> = points.iter().map(|p| p.0).collect();
+    let result = sweep_points(spread, quiet, &indices, &|_, _| Ok(()))?;
+    for (v, e) in &result.failed {
+        eprintln!(
+            "warning: v = {v} m/s: the {} spread produced no answer: {e:#}",
+            spread.flow.model.name()
+        );
+    }
+    Ok(indices
+        .iter()
+        .map(|i| {
+            result
+                .indices
+                .iter()
+                .position(|j| j == i)
+                .map(|k| result.points[k].clone())
+        })
+        .collect())
+}
+
 /// How `sweep` treats its output folder.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct SweepOptions {
     /// Verify every point's c on two coarser meshes of this ratio (`--verify`).
     pub verify: Option<f64>,
@@ -537,6 +571,9 @@ pub struct SweepOptions {
     pub existing: Existing,
     /// No progress bars.
     pub quiet: bool,
+    /// Solve every point with this second RANS model too (`--spread MODEL`) and put its answer
+    /// beside the case model's in `damping.json` (`model_spread`).
+    pub spread: Option<String>,
 }
 
 /// The points of an earlier sweep in `set`'s folder that `sweep --resume` keeps: those whose
@@ -574,8 +611,15 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
     if let Some(ratio) = options.verify {
         verify::mesh_family(&case, ratio)?;
     }
+    let spread_case = match &options.spread {
+        Some(model) => Some(Case::with_model(&text, model, "--spread")?),
+        None => None,
+    };
     check_velocities(&case)?;
     crate::estimate::announce(&case, case.flow.velocities.len())?;
+    if let Some(spread) = &spread_case {
+        crate::estimate::announce(spread, spread.flow.velocities.len())?;
+    }
     let set = RunSet::open(out, "sweep", &case.name, text.as_bytes(), options.existing)?;
     let out = set.dir().to_path_buf();
     let keys: Vec<String> = case
@@ -665,7 +709,19 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
         }
         None => None,
     };
-    let json = write_sweep(&case, &points, &failed, verified.as_deref(), &out)?;
+    // The spread's points are not stored as files, so a resumed sweep solves them all again.
+    let spread = match &spread_case {
+        Some(spread) => Some(spread_points(spread, &points, options.quiet)?),
+        None => None,
+    };
+    let json = write_sweep(
+        &case,
+        &points,
+        &failed,
+        verified.as_deref(),
+        spread.as_deref(),
+        &out,
+    )?;
     let summaries: Vec<Summary> = points.iter().map(|p| p.1.clone()).collect();
     set.finish()?;
     report(&case, &summaries, &json, &out);
@@ -725,6 +781,44 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
             s.damping_n_s_m,
             s.converged
         );
+    }
+    if let Some(model) = json
+        .rows
+        .iter()
+        .find_map(|r| r.model_spread.as_ref()?.as_ref().map(|s| s.model.clone()))
+    {
+        crate::say!(
+            "model spread: the same velocities with {model} (meshed for its own wall treatment)"
+        );
+        crate::say!(
+            "{:>12} {:>12} {:>12} {:>9} {:>9} {:>9}",
+            "v [m/s]",
+            "c [N s/m]",
+            "dp_tot [Pa]",
+            "c diff",
+            "bore y+",
+            "converged"
+        );
+        for row in &json.rows {
+            match row.model_spread.as_ref().and_then(Option::as_ref) {
+                Some(s) => crate::say!(
+                    "{:>12.5} {:>12.4e} {:>12.4e} {:>9} {:>9.1} {:>9}{}",
+                    row.row.velocity_m_s,
+                    s.damping_n_s_m,
+                    s.dp_total_pa,
+                    s.damping_relative_difference
+                        .map_or("-".to_string(), |d| format!("{:+.1}%", 100.0 * d)),
+                    s.yplus_bore_mean,
+                    s.converged,
+                    if s.yplus_in_wall_range {
+                        ""
+                    } else {
+                        "  y+ outside its wall range"
+                    }
+                ),
+                None => crate::say!("{:>12.5} no answer", row.row.velocity_m_s),
+            }
+        }
     }
     if json.fit_rows == 0 {
         crate::say!("force law F = c_lin v + c_quad v|v|: not fitted (it needs converged rows at two distinct speeds)");

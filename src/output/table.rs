@@ -32,6 +32,58 @@ pub struct JsonRow {
     /// null when the point was not verified (no --verify, or a coarser mesh gave no answer).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_verification: Option<Option<solver::verification::Verification>>,
+    /// With `sweep --spread MODEL` (always in `run`): the same velocity solved with the other
+    /// model, on its own mesh; null when that solve gave no answer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_spread: Option<Option<ModelSpread>>,
+}
+
+/// A point solved with a second turbulence model beside the case's: how far two models lie
+/// apart on this port ("model-form uncertainty"), which no mesh or iteration study shows.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModelSpread {
+    /// The second model.
+    pub model: String,
+    /// Cells of its mesh (meshed for its own wall treatment).
+    pub cells: usize,
+    /// Its total-pressure drop, Pa.
+    pub dp_total_pa: f64,
+    /// Its axial port force, N.
+    pub force_z_n: f64,
+    /// Its damping `F_z / x'`, N s/m.
+    pub damping_n_s_m: f64,
+    /// Whether its solve converged, and how.
+    pub converged: bool,
+    /// How its solve converged.
+    pub convergence: solver::monitor::Convergence,
+    /// Area-weighted mean first-cell y+ on its port bore.
+    pub yplus_bore_mean: f64,
+    /// Whether that y+ lies in the range the second model's wall treatment holds in (a low-speed
+    /// point may not reach the log layer even on a mesh asked for it).
+    pub yplus_in_wall_range: bool,
+    /// `c_second / c - 1`: the second model's damping relative to the case model's (null when
+    /// the case model's c is zero).
+    pub damping_relative_difference: Option<f64>,
+}
+
+impl ModelSpread {
+    /// The spread of `second` beside the case model's answer `first` at the same velocity.
+    pub fn of(first: &Summary, second: &Summary) -> ModelSpread {
+        ModelSpread {
+            model: second.model.clone(),
+            cells: second.cells,
+            dp_total_pa: second.dp_total_pa,
+            force_z_n: second.force_z_n,
+            damping_n_s_m: second.damping_n_s_m,
+            converged: second.converged,
+            convergence: second.convergence,
+            yplus_bore_mean: second.yplus_bore_mean,
+            yplus_in_wall_range: solver::turbulence::model(&second.model)
+                .is_none_or(|m| m.wall_yplus.contains(second.yplus_bore_mean)),
+            damping_relative_difference: (first.damping_n_s_m != 0.0)
+                .then(|| second.damping_n_s_m / first.damping_n_s_m - 1.0),
+        }
+    }
 }
 
 /// `damping.json`.
@@ -117,6 +169,7 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
             yplus_mean: s.yplus_mean,
             wall_seconds: s.wall_seconds,
             damping_verification: None,
+            model_spread: None,
         })
         .collect();
     let good: Vec<&Summary> = summaries.iter().filter(|s| s.converged).collect();
