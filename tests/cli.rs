@@ -134,7 +134,7 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         ),
         (
             "model",
-            sudden.replace("model = \"k-epsilon\"", "model = \"spalart\""),
+            sudden.replace("model = \"k-omega-sst\"", "model = \"spalart\""),
             "flow.model = \"spalart\"",
         ),
         (
@@ -251,7 +251,7 @@ fn a_diverging_simplec_is_named_and_the_answer_is_not_called_converged() {
     // SIMPLEC diverges at once; pseudo-transient continuation and the time loop (50 iterations and
     // 100 steps here) find no steady or settled answer. The solve says where SIMPLEC diverged and
     // in which equation, writes its last state and marks it not converged.
-    let text = seed("seed-sudden.toml").replace("model = \"k-epsilon\"", "model = \"laminar\"")
+    let text = seed("seed-sudden.toml").replace("model = \"k-omega-sst\"", "model = \"laminar\"")
         + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n\
            max_iterations = 50\n";
     let (code, err, out) = solve("diverge", &text);

@@ -222,6 +222,10 @@ fn default_job_writes_both_ports_and_the_report() {
         "sweep points (",
         "wall treatment's range",
         "notch with the spring's loss alone",
+        "## Model spread",
+        "| sudden | 0.05 |",
+        "| conical | 0.05 |",
+        "its inlet is a sharp-edged contraction",
     ] {
         assert!(report.contains(needle), "report.md lacks {needle:?}");
     }
@@ -249,6 +253,19 @@ fn default_job_writes_both_ports_and_the_report() {
         )
     };
     let ((ds, fs, fas), (dc, fc, fac)) = (notch(&sudden), notch(&conical));
+    // Every row carries the log-law k-epsilon's answer beside SST's, on its own log-layer mesh.
+    for port in ["sudden", "conical"] {
+        let table = json(&format!("{port}/damping.json"));
+        assert_eq!(table["model"], "k-omega-sst", "{port}");
+        for row in table["rows"].as_array().unwrap() {
+            let spread = &row["model_spread"];
+            assert_eq!(spread["model"], "k-epsilon", "{port}: {row}");
+            assert!(
+                spread["damping_n_s_m"].as_f64().unwrap() > 0.0,
+                "{port}: {row}"
+            );
+        }
+    }
     let l_eq = json("conical/damping.json")["port"]["hydraulic"]["port_length_m"]
         .as_f64()
         .unwrap();

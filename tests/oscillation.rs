@@ -246,7 +246,14 @@ fn bad_drives_and_wall_functions_are_refused_with_exit_code_2() {
             "--amplitude",
         ),
         (
-            vec!["--frequency", "20", "--amplitude", "1e-4"],
+            vec![
+                "--frequency",
+                "20",
+                "--amplitude",
+                "1e-4",
+                "--model",
+                "k-epsilon",
+            ],
             "flow.model",
         ),
         (

@@ -293,9 +293,9 @@ fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplef
         .iter()
         .find(|(f, _)| f.contains("sudden"))
         .unwrap()
-        .1
-        .replace("model = \"k-epsilon\"", "model = \"k-omega-sst\"");
-    let case = Case::from_toml(&text).unwrap();
+        .1;
+    let case = Case::from_toml(text).unwrap();
+    assert_eq!(case.flow.model.name(), "k-omega-sst", "the shipped model");
     let s = pipeline::solve(&case, 0.05, |_| {}).unwrap().summary;
     assert_eq!(
         s.convergence,

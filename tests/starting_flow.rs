@@ -11,13 +11,24 @@ use std::f64::consts::PI;
 
 #[test]
 fn potential_flow_start_conserves_mass_and_fills_the_port() {
-    let case = case("seed-sudden.toml");
+    // The seed sudden port on the log-law k-epsilon's graded mesh (3 804 cells), where the
+    // potential solve's 1e-10 residual bounds every cell's imbalance; the start is the same for
+    // every model.
+    let text = std::fs::read_to_string(format!(
+        "{}/cases/seed-sudden.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let k_epsilon = text.replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"");
+    assert_ne!(k_epsilon, text, "the seed's model line");
+    let case = portdamp::case::Case::from_toml(&k_epsilon).unwrap();
     let v = 0.05;
     let (mut solver, _) = pipeline::build_solver(&case, v).unwrap();
     let flow = pipeline::starting_flow(&case, &mut solver, v).unwrap();
     let mesh = &solver.mesh;
     let g = &mesh.mesh;
-    assert!(report::max_mass_imbalance(mesh, &flow) < 1e-10);
+    let imbalance = report::max_mass_imbalance(mesh, &flow);
+    assert!(imbalance < 1e-10, "{imbalance:e}");
     let inlet = -report::mass_flow(mesh, &flow, PatchKind::Inlet);
     let outlet = report::mass_flow(mesh, &flow, PatchKind::Outlet);
     let rho = case.fluid.density_kg_m3;

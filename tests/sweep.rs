@@ -190,7 +190,7 @@ fn bad_sweep_input_exits_2() {
         ),
         (
             "model",
-            s.replace("model = \"k-epsilon\"", "model = \"k-omega\""),
+            s.replace("model = \"k-omega-sst\"", "model = \"k-omega\""),
             "flow.model = \"k-omega\": must be one of \"laminar\", \"k-epsilon\", \"k-epsilon-two-layer\", \"k-omega-sst\"",
         ),
     ];
@@ -212,7 +212,7 @@ fn a_point_without_an_answer_is_marked_and_the_others_are_still_written() {
             "velocities = [0.005, 0.01, 0.02, 0.03, 0.05, 0.07, 0.1]",
             "velocities = [0.0002, 0.5]",
         )
-        .replace("model = \"k-epsilon\"", "model = \"laminar\"")
+        .replace("model = \"k-omega-sst\"", "model = \"laminar\"")
         .replace("ends = \"closed\"", "ends = \"open\"")
         + "\n[mesh]\nradial_cells = 8\n[solver]\nmax_iterations = 300\n";
     let (code, _stdout, stderr, out) = run("unanswered", &text);
@@ -231,4 +231,44 @@ fn a_point_without_an_answer_is_marked_and_the_others_are_still_written() {
     assert_eq!(json["rows"][1]["convergence"], "not-converged");
     let svg = std::fs::read_to_string(out.join("damping.svg")).unwrap();
     assert!(svg.contains("NOT converged"));
+}
+
+#[test]
+fn a_spread_model_that_cannot_spread_is_refused_naming_the_flag_before_any_file() {
+    // --spread takes a RANS model other than the case's; a laminar case has none to compare.
+    let laminar = seed().replace("model = \"k-omega-sst\"", "model = \"laminar\"");
+    assert_ne!(laminar, seed(), "the seed's model line");
+    for (tag, text, model, needle) in [
+        (
+            "spread-unknown",
+            seed(),
+            "k-omega",
+            "--spread = \"k-omega\": must be one of \"k-epsilon\", \"k-epsilon-two-layer\", \"k-omega-sst\"",
+        ),
+        (
+            "spread-same",
+            seed(),
+            "k-omega-sst",
+            "--spread = \"k-omega-sst\": must differ from the case's flow.model",
+        ),
+        (
+            "spread-laminar",
+            laminar,
+            "k-epsilon",
+            "--spread = \"k-epsilon\": needs a turbulent case",
+        ),
+    ] {
+        let dir = scratch(tag);
+        std::fs::write(dir.join("case.toml"), &text).unwrap();
+        let out = dir.join("out");
+        let o = Command::new(BIN)
+            .args(["sweep", dir.join("case.toml").to_str().unwrap(), "--quiet"])
+            .args(["--spread", model, "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{tag}: {err}");
+        assert!(err.contains(needle), "{tag}: {err:?} lacks {needle:?}");
+        assert!(!out.exists(), "{tag}: output written for bad input");
+    }
 }

@@ -12,7 +12,7 @@ use crate::commands::frf::{
     mode_shapes, parse_map, plot, print_summary, sweep as frf_sweep, MapDamper,
 };
 use crate::commands::sweep::{
-    point_key, report as sweep_report, sweep_points, write_point, write_sweep,
+    point_key, report as sweep_report, spread_points, sweep_points, write_point, write_sweep,
 };
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
@@ -23,6 +23,20 @@ use crate::pipeline::Summary;
 use anyhow::Context;
 use dynamics::{DampingTable, FrfSweep, PortDamper};
 use std::path::Path;
+
+/// The model every seed sweep is also solved with, beside the device's (the cases' k-omega SST):
+/// the log-law k-epsilon of the design card and the source study, on its own mesh.
+pub const SPREAD_MODEL: &str = "k-epsilon";
+
+/// The second model's answer beside the first's on one port.
+struct SpreadResult {
+    /// The second model's name.
+    model: String,
+    /// Per table row: velocity (m/s), the case model's c (N s/m) and the second model's answer.
+    rows: Vec<(f64, f64, Option<crate::output::table::ModelSpread>)>,
+    /// The notch of the same absorber with the second model's damping table.
+    notch: Option<dynamics::sweep::Notch>,
+}
 
 /// The figures of one port in the default job.
 struct PortResult {
@@ -43,6 +57,11 @@ struct PortResult {
     viscous_share: f64,
     /// Velocities (m/s) whose mean flow falls below the vapour pressure, and the mean pressure, Pa.
     cavitating: (Vec<f64>, f64),
+    /// The same sweep with [`SPREAD_MODEL`].
+    spread: SpreadResult,
+    /// Range of `dp_inlet / dp_total` over the sweep when the port's inlet has a sharp-edged
+    /// contraction and the model is SST, whose loss there is low (README, validation).
+    sharp_inlet_share: Option<(f64, f64)>,
 }
 
 /// The notch of one FRF of the oscillating-flow comparison.
@@ -130,7 +149,10 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             .copied()
             .zip(result.points.iter().cloned())
             .collect();
-        let table = write_sweep(&case, &points, &[], None, None, &dir)?;
+        let spread_case = Case::with_model(text, SPREAD_MODEL, "the default job's model spread")
+            .with_context(|| format!("embedded case {file}"))?;
+        let spread = spread_points(&spread_case, &points, quiet)?;
+        let table = write_sweep(&case, &points, &[], None, Some(&spread), &dir)?;
         set.complete()?;
         held.push(set);
         sweep_report(&case, &result.points, &table, &dir);
@@ -152,6 +174,44 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             mode_shapes(&system)?,
         )?;
         print_summary(&format!("{} port", case.name), &summary);
+        let spread_rows: Vec<_> = spread
+            .iter()
+            .flatten()
+            .filter(|p| p.converged)
+            .map(crate::output::table::damping_row)
+            .collect();
+        let spread_notch = if spread_rows.len() >= 2 {
+            let damper = PortDamper::new(DampingTable::new(&spread_rows)?, model.method)?;
+            frf_sweep(&system, &model, model.spring.as_ref(), Some(&damper))?.notch
+        } else {
+            None
+        };
+        let spread = SpreadResult {
+            model: SPREAD_MODEL.to_string(),
+            rows: result
+                .points
+                .iter()
+                .zip(&spread)
+                .map(|(p, s)| {
+                    let spread = s
+                        .as_ref()
+                        .map(|s| crate::output::table::ModelSpread::of(p, s));
+                    (p.velocity_m_s, p.damping_n_s_m, spread)
+                })
+                .collect(),
+            notch: spread_notch,
+        };
+        let sharp_inlet_share = (case.flow.model.name() == "k-omega-sst"
+            && sharp_contraction(&case.outline))
+        .then(|| {
+            result
+                .points
+                .iter()
+                .map(|p| p.dp_inlet_pa / p.dp_total_pa)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x), hi.max(x))
+                })
+        });
         let undamped = frf_sweep(&system, &model, model.spring.as_ref(), None)?;
         let notch_without_port_hz = undamped.notch.map(|n| n.frequency_hz);
         let yplus_outside = (
@@ -219,6 +279,8 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             notch_without_port_hz,
             viscous_share,
             cavitating,
+            spread,
+            sharp_inlet_share,
         });
     }
     let runs: Vec<(String, &FrfSweep)> = ports
@@ -353,6 +415,7 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
             r.push_str(&format!("- {} port: {w}\n", p.name));
         }
     }
+    r.push_str(&model_spread(ports));
     r.push_str("\n## What these numbers rest on\n\n");
     for p in ports {
         let (out, all) = p.yplus_outside;
@@ -412,7 +475,113 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
         "- The damper is the quasi-steady table's equivalent unless a row says oscillating; the \
          oscillating-flow table above shows how far that assumption moves the notch.\n",
     );
+    for p in ports {
+        if let Some((lo, hi)) = p.sharp_inlet_share {
+            r.push_str(&format!(
+                "- {} port: its inlet is a sharp-edged contraction, which carries {:.0}-{:.0} % of \
+                 dp_total here. k-omega SST's loss of a sharp contraction is low: 23-27 % below \
+                 Rennels on log-layer meshes and about 43 % on resolved walls, the same in \
+                 OpenFOAM's kOmegaSST (README, validation), so this share is likely low by as much.\n",
+                p.name,
+                100.0 * lo,
+                100.0 * hi
+            ));
+        }
+    }
     r
+}
+
+/// The model-spread section of the report: each port's c from both models at every velocity,
+/// and the notch of the absorber with each model's table.
+fn model_spread(ports: &[PortResult]) -> String {
+    let mut r = String::from("\n## Model spread\n\n");
+    let (Some(first), Some(p0)) = (ports.first().map(|p| p.table.model.clone()), ports.first())
+    else {
+        return String::new();
+    };
+    r.push_str(&format!(
+        "The damping tables above are {first}'s (the device's model: it alone holds the measured FDA \
+         nozzle's jet length and diffuser recovery). The same sweeps with {} (the source study's \
+         model, meshed for its log-law wall functions) show how far two turbulence models lie apart \
+         on these ports, an uncertainty of the model's form that no mesh or iteration study shows \
+         (`model_spread` in each `<port>/damping.json`):\n\n",
+        p0.spread.model
+    ));
+    r.push_str(&format!(
+        "| port | x' [m/s] | c {first} [N s/m] | c {m} [N s/m] | {m} / {first} - 1 | {m}'s bore y+ |\n|---|---|---|---|---|---|\n",
+        m = p0.spread.model
+    ));
+    let mut outside = 0;
+    for p in ports {
+        for (v, c, second) in &p.spread.rows {
+            let row = match second {
+                Some(s) => {
+                    outside += usize::from(!s.yplus_in_wall_range);
+                    format!(
+                        "{:.4e} | {:+.1} % | {:.1}{}",
+                        s.damping_n_s_m,
+                        100.0 * (s.damping_n_s_m / c - 1.0),
+                        s.yplus_bore_mean,
+                        if s.yplus_in_wall_range {
+                            ""
+                        } else {
+                            " (outside)"
+                        }
+                    )
+                }
+                None => "no answer | | ".to_string(),
+            };
+            r.push_str(&format!("| {} | {v} | {c:.4e} | {row} |\n", p.name));
+        }
+    }
+    if outside > 0 {
+        let range = solver::turbulence::model(&p0.spread.model).map_or(String::new(), |m| {
+            let v: Vec<String> = m
+                .wall_yplus
+                .valid
+                .iter()
+                .map(|[a, b]| format!("{a}-{b}"))
+                .collect();
+            format!(" ({})", v.join(" or "))
+        });
+        r.push_str(&format!(
+            "\n{outside} of these rows have a bore y+ outside {}'s wall range{range}: at those speeds \
+             even a wall cell asked for the log layer does not reach it, so the wall functions' \
+             answer there is the less certain of the two.\n",
+            p0.spread.model
+        ));
+    }
+    r.push_str(&format!(
+        "\n| port | notch with the {first} table [Hz] | depth abs(F_o/F_0) | with the {} table [Hz] | depth |\n|---|---|---|---|---|\n",
+        p0.spread.model
+    ));
+    let cell = |n: Option<&dynamics::sweep::Notch>| match n {
+        Some(n) => format!("{:.3} | {:.4e}", n.frequency_hz, n.force_transmissibility),
+        None => "none | ".to_string(),
+    };
+    for p in ports {
+        r.push_str(&format!(
+            "| {} | {} | {} |\n",
+            p.name,
+            cell(p.summary.notch.as_ref()),
+            cell(p.spread.notch.as_ref())
+        ));
+    }
+    r
+}
+
+/// Whether forward flow meets a sharp-edged contraction on its way into the port: a radial step
+/// of the wall down towards the axis in the port body's upstream half (a sudden port face, or the
+/// face around a cone's mouth).
+fn sharp_contraction(outline: &geometry::Outline) -> bool {
+    let Some([start, end]) = outline.port_z else {
+        return false;
+    };
+    let middle = 0.5 * (start + end);
+    outline
+        .top
+        .windows(2)
+        .any(|w| w[0][0] == w[1][0] && w[1][1] < w[0][1] && w[0][0] <= middle)
 }
 
 /// Which loss sets the notch floor, and by what factor it exceeds the other.
