@@ -241,9 +241,11 @@ pub fn solve(case: &Case, v: f64, observe: impl FnMut(&Residuals)) -> anyhow::Re
 }
 
 /// Solves `case` at velocity `v` (m/s) from the converged state of `neighbour` (the same case
-/// at another velocity of the same sign) carried to `v` (see [`SimpleSolver::warm_start`]) when
-/// both have the same mesh; from the cold start (potential flow, [`starting_flow`]) otherwise or
-/// without one. `summary.started_from_m_s` says which.
+/// at another velocity of the same sign) carried to `v`: as it is when both have the same mesh
+/// ([`SimpleSolver::warm_start`]), mapped onto this mesh when the neighbour's is another of the
+/// same outline ([`SimpleSolver::mapped_start`]; `sweep` does not chain such points, BENCHMARKS.md
+/// section 5); from the cold start (potential flow, [`starting_flow`]) without one.
+/// `summary.started_from_m_s` says which.
 pub fn solve_from(
     case: &Case,
     v: f64,
@@ -253,10 +255,7 @@ pub fn solve_from(
     let start = Instant::now();
     let (mut solver, mirrored) = build_solver(case, v)?;
     let warm = neighbour.filter(|n| {
-        let (old, new) = (&n.solver.mesh.mesh, &solver.mesh.mesh);
-        let same_mesh =
-            mirrored == n.mirrored && old.points == new.points && old.cells == new.cells;
-        same_mesh && n.summary.converged && n.summary.velocity_m_s * v > 0.0
+        mirrored == n.mirrored && n.summary.converged && n.summary.velocity_m_s * v > 0.0
     });
     let flow = if let Some(neighbour) = warm {
         let v0 = neighbour.summary.velocity_m_s;
@@ -264,7 +263,15 @@ pub fn solve_from(
         // The turbulence relaxation's ramp damps the first iterations of a cold start, far from
         // the answer; a start from a converged neighbour is near it.
         solver.settings.relax_ramp_iterations = 0;
-        solver.warm_start(&neighbour.solution.flow, state.as_ref(), v / v0)
+        let (old, new) = (&neighbour.solver.mesh, &solver.mesh.mesh);
+        if old.mesh.points == new.points && old.mesh.cells == new.cells {
+            solver.warm_start(&neighbour.solution.flow, state.as_ref(), v / v0)
+        } else {
+            // A mesh of its own (graded for this velocity's y+): the neighbour's state mapped.
+            solver
+                .mapped_start(old, &neighbour.solution.flow, state.as_ref(), v / v0)
+                .context("mapped start")?
+        }
     } else {
         starting_flow(case, &mut solver, v.abs())?
     };

@@ -66,3 +66,41 @@ fn potential_flow_start_conserves_mass_and_fills_the_port() {
     let speed = flow.u[Z].internal[c].hypot(flow.u[R].internal[c]);
     assert!(rel(k.internal[c], 1.5 * (i * speed).powi(2)).abs() < 1e-12);
 }
+
+#[test]
+fn a_state_mapped_onto_another_mesh_conserves_mass_and_converges_to_the_same_answer() {
+    // The laminar seed port (Re_port 233, one steady solution) solved on its default mesh, then
+    // started on a finer mesh of the same outline from that state mapped and scaled to 1.5 times
+    // the speed: the projected start conserves mass in every cell to the potential solve's
+    // 1e-10, and the solve from it converges to the cold start's answer on that mesh within
+    // integral_tolerance (1e-3), as a steady laminar flow must.
+    let text = std::fs::read_to_string(format!(
+        "{}/cases/port-laminar.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let coarse = portdamp::case::Case::from_toml(&text).unwrap();
+    let fine =
+        portdamp::case::Case::from_toml(&format!("{text}\n[mesh]\nradial_cells = 24\n")).unwrap();
+    let v = 0.0002;
+    let neighbour = pipeline::solve(&coarse, v, |_| {}).unwrap();
+    let (mut solver, _) = pipeline::build_solver(&fine, 1.5 * v).unwrap();
+    assert_ne!(solver.mesh.n_cells(), neighbour.solver.mesh.n_cells());
+    let flow = solver
+        .mapped_start(&neighbour.solver.mesh, &neighbour.solution.flow, None, 1.5)
+        .unwrap();
+    let imbalance = report::max_mass_imbalance(&solver.mesh, &flow);
+    assert!(imbalance < 1e-10, "{imbalance:e}");
+    let cold = pipeline::solve(&fine, 1.5 * v, |_| {}).unwrap().summary;
+    let mapped = pipeline::solve_from(&fine, 1.5 * v, Some(&neighbour), |_| {})
+        .unwrap()
+        .summary;
+    assert_eq!(mapped.started_from_m_s, Some(v));
+    assert!(cold.converged && mapped.converged);
+    for (a, b) in [
+        (mapped.dp_total_pa, cold.dp_total_pa),
+        (mapped.force_z_n, cold.force_z_n),
+    ] {
+        assert!(rel(a, b).abs() < 1e-3, "mapped {a} against cold {b}");
+    }
+}

@@ -8,7 +8,7 @@
 //! `d = C_f - C_P` and the coefficient is `|S| / (d.n)` (the normal distance).
 
 use geometry::{Mesh, R, Z};
-use rstar::primitives::Line;
+use rstar::primitives::{GeomWithData, Line};
 use rstar::{PointDistance, RTree};
 
 /// A mesh with its finite-volume face geometry.
@@ -122,6 +122,23 @@ impl FvMesh {
                 tree.nearest_neighbor(*c)
                     .map_or(f64::INFINITY, |l| l.distance_2(c).sqrt())
             })
+            .collect()
+    }
+
+    /// For each point (z, r), the cell of this mesh whose centre is nearest (an R*-tree of the
+    /// centres): how a state solved on this mesh is carried onto another mesh of the outline.
+    pub fn nearest_cells(&self, points: &[[f64; 2]]) -> Vec<usize> {
+        let centres: Vec<GeomWithData<[f64; 2], usize>> = self
+            .mesh
+            .cell_centre
+            .iter()
+            .enumerate()
+            .map(|(i, c)| GeomWithData::new(*c, i))
+            .collect();
+        let tree = RTree::bulk_load(centres);
+        points
+            .iter()
+            .map(|p| tree.nearest_neighbor(*p).map_or(0, |c| c.data))
             .collect()
     }
 

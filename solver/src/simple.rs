@@ -227,6 +227,71 @@ impl SimpleSolver {
         flow
     }
 
+    /// A starting state from `neighbour`, solved on `old_mesh` (another mesh of the same
+    /// outline: a sweep meshed for each velocity's y+) at a bulk speed `1 / ratio` times this
+    /// one's: every cell takes the nearest old cell's velocity (times `ratio`), pressure (times
+    /// `ratio^2`) and turbulence ([`TurbulenceState::mapped`]); the face fluxes of that velocity
+    /// are then projected onto continuity (the potential start's Laplacian, to 1e-10), so the
+    /// first iteration convects with a mass-conserving flux.
+    ///
+    /// [`TurbulenceState::mapped`]: crate::turbulence::TurbulenceState::mapped
+    pub fn mapped_start(
+        &mut self,
+        old_mesh: &FvMesh,
+        neighbour: &Flow,
+        turbulence: Option<&crate::turbulence::TurbulenceState>,
+        ratio: f64,
+    ) -> Result<Flow, SolverError> {
+        let source = old_mesh.nearest_cells(&self.mesh.mesh.cell_centre);
+        let mut flow = self.initial_flow(0.0);
+        for c in [Z, R] {
+            for (v, &i) in flow.u[c].internal.iter_mut().zip(&source) {
+                *v = ratio * neighbour.u[c].internal[i];
+            }
+            flow.u[c].update_boundary(&self.mesh);
+        }
+        for (v, &i) in flow.p.internal.iter_mut().zip(&source) {
+            *v = ratio * ratio * neighbour.p.internal[i];
+        }
+        flow.p.update_boundary(&self.mesh);
+        let rho = self.fluid.density_kg_m3;
+        let (mesh, g) = (&self.mesh, &self.mesh.mesh);
+        let ni = mesh.n_internal();
+        let mut phi = flow.phi.clone();
+        for (f, o, n) in mesh.internal_faces() {
+            let w = mesh.weight[f];
+            let s = g.face_area_vector[f];
+            phi[f] = rho
+                * [Z, R]
+                    .iter()
+                    .map(|&c| {
+                        (w * flow.u[c].internal[o] + (1.0 - w) * flow.u[c].internal[n]) * s[c]
+                    })
+                    .sum::<f64>();
+        }
+        for f in ni..g.n_faces() {
+            if self.pressure_driven[f - ni] {
+                let s = g.face_area_vector[f];
+                phi[f] =
+                    rho * (flow.u[Z].boundary[f - ni] * s[Z] + flow.u[R].boundary[f - ni] * s[R]);
+            }
+        }
+        let gamma = vec![rho; g.n_faces()];
+        self.solve_correction(&flow.p, &gamma, &mut phi, "mapped start", true)?;
+        flow.phi = phi;
+        self.previous = None;
+        self.grad_u = None;
+        if let (Some(model), Some(state)) = (self.turbulence.as_mut(), turbulence) {
+            let target = model.state();
+            let exponents = model.velocity_exponents();
+            model.restore(&state.mapped(&source, &self.mesh, exponents, ratio, &target));
+            let (cell, face) = model.effective_viscosity(&self.mesh, &self.fluid);
+            self.mu_cell = cell;
+            self.mu_face = face;
+        }
+        Ok(flow)
+    }
+
     /// The pressure-correction matrix of the last iteration (for benchmarks and checks).
     pub fn correction_matrix(&self) -> &FvMatrix {
         &self.correction_matrix

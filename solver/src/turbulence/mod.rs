@@ -97,6 +97,37 @@ impl TurbulenceState {
     }
 }
 
+impl TurbulenceState {
+    /// This state carried onto another mesh of the same outline and to a bulk speed `ratio`
+    /// times its own: new cell `i` takes the (scaled, as [`TurbulenceState::scaled`]) values of
+    /// old cell `source[i]`; `target` is the new mesh's model state, whose field conditions and
+    /// wall values (its own faces, recomputed by the first correction) are kept.
+    pub fn mapped(
+        &self,
+        source: &[usize],
+        mesh: &FvMesh,
+        exponents: [i32; 2],
+        ratio: f64,
+        target: &TurbulenceState,
+    ) -> TurbulenceState {
+        let scaled = self.scaled(exponents, ratio);
+        let field = |k: usize| {
+            let mut f = target.fields[k].clone();
+            f.internal = source
+                .iter()
+                .map(|&i| scaled.fields[k].internal[i])
+                .collect();
+            f.update_boundary(mesh);
+            f
+        };
+        TurbulenceState {
+            fields: [field(0), field(1)],
+            mu_t: source.iter().map(|&i| scaled.mu_t[i]).collect(),
+            wall_values: target.wall_values.clone(),
+        }
+    }
+}
+
 /// A RANS turbulence model with two transported fields, the first of them k.
 pub trait TurbulenceModel: std::fmt::Debug + Send + Sync {
     /// The name a case file selects it by.
