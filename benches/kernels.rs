@@ -16,7 +16,12 @@ use solver::{Flow, SimpleSolver};
 fn developed() -> (SimpleSolver, Flow) {
     solver::linear::use_single_thread();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
-    let case = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    // The seed sudden port with the log-law k-epsilon on its graded mesh (3 804 cells at the default
+    // 16 radial cells), as BENCHMARKS.md measures it: the shipped case is on SST.
+    let text = std::fs::read_to_string(path).unwrap();
+    let case =
+        Case::from_toml(&text.replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"")).unwrap();
+    assert_eq!(case.flow.model.name(), "k-epsilon");
     let (mut solver, _) = pipeline::build_solver(&case, 0.05).unwrap();
     let mut flow = pipeline::starting_flow(&case, &mut solver, 0.05).unwrap();
     for it in 1..=200 {

@@ -34,7 +34,11 @@ fn main() {
     // `--multigrid-only` skips the Cholesky rows (for quick A/B runs of the multigrid).
     let multigrid_only = args.iter().any(|a| a == "--multigrid-only");
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
-    let text = std::fs::read_to_string(path).unwrap();
+    // The seed sudden port with the log-law k-epsilon on its graded mesh (3 804 cells at the default
+    // 16 radial cells), as BENCHMARKS.md measures it: the shipped case is on SST.
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"");
     println!(
         "{:>8} {:>22} {:>10} {:>6} {:>10}",
         "cells", "solver", "ms", "CG its", "|r|/|r0|"

@@ -37,7 +37,12 @@ fn peak_rss_bytes() -> u64 {
 fn run_one(radial: usize, iterations: Option<usize>) {
     solver::linear::use_single_thread();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/seed-sudden.toml");
-    let mut case = Case::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap();
+    // The seed sudden port with the log-law k-epsilon on its graded mesh (3 804 cells at the default
+    // 16 radial cells), as BENCHMARKS.md measures it: the shipped case is on SST.
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut case =
+        Case::from_toml(&text.replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"")).unwrap();
+    assert_eq!(case.flow.model.name(), "k-epsilon");
     case.mesh.radial_cells = radial;
     case.solver.max_iterations = iterations.unwrap_or(6000);
     let s = pipeline::solve(&case, 0.05, |_| {}).unwrap();
