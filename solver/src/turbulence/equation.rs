@@ -9,6 +9,7 @@ use crate::linear::{BiCgStab, KrylovControls};
 use crate::matrix::FvMatrix;
 use crate::settings::ConvectionScheme;
 use crate::terms::{convection, diffusion};
+use geometry::{R, Z};
 
 /// Clears `m` and adds the transport part of a turbulence equation,
 /// `div(phi, psi) - laplacian(gamma, psi)`.
@@ -124,6 +125,26 @@ pub(crate) fn blend_values(
     }
 }
 
+/// The strain of an axisymmetric velocity field per cell, from its cell gradients `grad_u`:
+/// `S^2 = 2 S_ij S_ij = 2 (du_z/dz^2 + du_r/dr^2 + (u_r/r)^2) + (du_z/dr + du_r/dz)^2` with the
+/// hoop strain `u_r / r` at the cell centre, and the divergence `du_z/dz + du_r/dr + u_r/r`
+/// (zero for the converged incompressible flow). Every model's production reads them.
+pub(crate) fn strain<'a>(
+    mesh: &'a FvMesh,
+    u: &'a [Field; 2],
+    grad_u: &'a [Vec<[f64; 2]>; 2],
+) -> impl Iterator<Item = (f64, f64)> + 'a {
+    let g = &mesh.mesh;
+    (0..g.n_cells()).map(move |i| {
+        let r = g.cell_centre[i][R];
+        let (dzz, dzr) = (grad_u[Z][i][Z], grad_u[Z][i][R]);
+        let (drz, drr) = (grad_u[R][i][Z], grad_u[R][i][R]);
+        let hoop = u[R].internal[i] / r;
+        let s2 = 2.0 * (dzz * dzz + drr * drr + hoop * hoop) + (dzr + drz).powi(2);
+        (s2, dzz + drr + hoop)
+    })
+}
+
 /// Stops a correction whose residual or field is no longer finite: a diverged equation, named.
 pub(crate) fn check_finite(
     iteration: usize,
@@ -147,6 +168,35 @@ pub(crate) fn bound(x: &mut [f64], floor: f64) {
     for v in x {
         if *v < floor {
             *v = floor;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::Condition;
+    use geometry::{Mesh, MeshControls, Outline};
+
+    #[test]
+    fn an_axisymmetric_stagnation_flow_has_its_closed_form_strain() {
+        // u_z = -2 a z, u_r = a r: du_z/dz = -2a, du_r/dr = u_r/r = a, no shear, so
+        // S^2 = 2 (4 + 1 + 1) a^2 = 12 a^2 in every cell and div u = 0 (the hoop term included).
+        let outline = Outline::pipe(0.02, 0.05).unwrap();
+        let mesh = FvMesh::new(Mesh::build(&outline, &MeshControls::default()).unwrap());
+        let a = 3.0;
+        let g = &mesh.mesh;
+        let nb = g.n_faces() - g.n_internal();
+        let field = |f: &dyn Fn([f64; 2]) -> f64| {
+            let mut out = Field::new(&mesh, 0.0, vec![Condition::ZeroGradient; nb]);
+            out.internal = g.cell_centre.iter().map(|&x| f(x)).collect();
+            out
+        };
+        let u = [field(&|x| -2.0 * a * x[Z]), field(&|x| a * x[R])];
+        let grad = [vec![[-2.0 * a, 0.0]; g.n_cells()], vec![[0.0, a]; g.n_cells()]];
+        for (s2, div) in strain(&mesh, &u, &grad) {
+            assert!((s2 - 12.0 * a * a).abs() < 1e-12 * a * a, "S^2 {s2}");
+            assert!(div.abs() < 1e-12 * a, "div {div}");
         }
     }
 }

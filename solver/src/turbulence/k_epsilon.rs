@@ -20,7 +20,9 @@
 //! iterate drives epsilon to its floor with k finite, `k^2 / eps` would otherwise make a cell's
 //! `a_P` so large that the pressure correction loses it (its `D = V / a_P` tends to 0).
 
-use super::equation::{blend_values, check_finite, fix_values, solve_bounded, transport};
+use super::equation::{
+    blend_values, check_finite, fix_values, solve_bounded, strain, transport,
+};
 use super::two_layer::TwoLayer;
 use super::wall_functions::{WallFace, WallFunction, WallValues};
 use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
@@ -377,15 +379,9 @@ impl TurbulenceModel for KEpsilon {
         let mu = fluid.viscosity_pa_s;
         let c = self.constants;
         let n = g.n_cells();
-        let mut production: Vec<f64> = (0..n)
-            .map(|i| {
-                let r = g.cell_centre[i][R];
-                let (dzz, dzr) = (gu[Z][i][Z], gu[Z][i][R]);
-                let (drz, drr) = (gu[R][i][Z], gu[R][i][R]);
-                let hoop = u[R].internal[i] / r;
-                let s2 = 2.0 * (dzz * dzz + drr * drr + hoop * hoop) + (dzr + drz).powi(2);
-                self.mu_t[i] * s2
-            })
+        let mut production: Vec<f64> = strain(mesh, u, gu)
+            .zip(&self.mu_t)
+            .map(|((s2, _), mu_t)| mu_t * s2)
             .collect();
         self.update_wall_functions(mesh, fluid, u);
         let wall_cells = super::wall_functions::wall_cells(mesh, &self.walls, &self.wall_values);

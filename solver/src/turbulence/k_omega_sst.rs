@@ -16,7 +16,7 @@
 //! sqrt(k) / (kappa y)`, and the wall viscosity follows Spalding's law
 //! (`nutUSpaldingWallFunction`): a first cell anywhere from the viscous sublayer to the log layer.
 
-use super::equation::{check_finite, fix_values, solve_bounded, transport};
+use super::equation::{check_finite, fix_values, solve_bounded, strain, transport};
 use super::k_epsilon::MAX_VISCOSITY_RATIO;
 use super::wall_functions::{WallFace, WallFunction, WallValues};
 use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
@@ -382,13 +382,7 @@ impl TurbulenceModel for KOmegaSst {
             .map(|(out, v)| out / (rho * v))
             .collect();
         let mut g_by_nu0 = vec![0.0; n];
-        for i in 0..n {
-            let r = g.cell_centre[i][R];
-            let (dzz, dzr) = (gu[Z][i][Z], gu[Z][i][R]);
-            let (drz, drr) = (gu[R][i][Z], gu[R][i][R]);
-            let hoop = u[R].internal[i] / r;
-            let s2 = 2.0 * (dzz * dzz + drr * drr + hoop * hoop) + (dzr + drz).powi(2);
-            let trace = dzz + drr + hoop;
+        for (i, (s2, trace)) in strain(mesh, u, gu).enumerate() {
             self.strain[i] = s2.sqrt();
             g_by_nu0[i] = s2 - 2.0 / 3.0 * trace * trace;
         }
