@@ -193,7 +193,10 @@ mod tests {
             out
         };
         let u = [field(&|x| -2.0 * a * x[Z]), field(&|x| a * x[R])];
-        let grad = [vec![[-2.0 * a, 0.0]; g.n_cells()], vec![[0.0, a]; g.n_cells()]];
+        let grad = [
+            vec![[-2.0 * a, 0.0]; g.n_cells()],
+            vec![[0.0, a]; g.n_cells()],
+        ];
         for (s2, div) in strain(&mesh, &u, &grad) {
             assert!((s2 - 12.0 * a * a).abs() < 1e-12 * a * a, "S^2 {s2}");
             assert!(div.abs() < 1e-12 * a, "div {div}");

@@ -20,9 +20,7 @@
 //! iterate drives epsilon to its floor with k finite, `k^2 / eps` would otherwise make a cell's
 //! `a_P` so large that the pressure correction loses it (its `D = V / a_P` tends to 0).
 
-use super::equation::{
-    blend_values, check_finite, fix_values, solve_bounded, strain, transport,
-};
+use super::equation::{blend_values, check_finite, fix_values, solve_bounded, strain, transport};
 use super::two_layer::TwoLayer;
 use super::wall_functions::{WallFace, WallFunction, WallValues};
 use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
