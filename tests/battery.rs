@@ -100,7 +100,7 @@ fn a_fast_subset_of_the_battery_answers_in_both_directions_with_both_models_and_
     // diverged at iteration 34 before the eddy-viscosity cap (one cell's epsilon at its floor);
     // ports 30 and 32 reversed end time-averaged (neither steady algorithm answers there).
     let ports = battery::designer_ports(battery::SEED, battery::PORTS);
-    let k_eps = BatteryModel::KEpsilon;
+    let k_eps = BatteryModel::Rans;
     let laminar = BatteryModel::Laminar;
     let subset = [
         (25, k_eps, true, false),

@@ -24,7 +24,7 @@ fn an_extrapolated_answer_is_within_its_tolerance_of_the_converged_one() {
     let ports = battery::designer_ports(SEED, 3);
     let mut extrapolated = 0;
     for (i, port) in ports.iter().enumerate() {
-        for model in [BatteryModel::Laminar, BatteryModel::KEpsilon] {
+        for model in [BatteryModel::Laminar, BatteryModel::Rans] {
             let point = Point {
                 port: i,
                 model,
@@ -67,7 +67,7 @@ fn a_point_started_from_its_neighbour_reaches_the_same_answer_sooner() {
     let ports = battery::designer_ports(SEED, 1);
     let point = Point {
         port: 0,
-        model: BatteryModel::KEpsilon,
+        model: BatteryModel::Rans,
         reverse: false,
         closed: true,
     };

@@ -118,7 +118,7 @@ fn the_two_layer_k_epsilon_answers_on_designer_ports_meshed_for_y_plus_1() {
     for (i, reverse) in [(25, false), (25, true), (11, false), (1, true)] {
         let point = Point {
             port: i,
-            model: BatteryModel::KEpsilon,
+            model: BatteryModel::Rans,
             reverse,
             closed: true,
         };

@@ -167,8 +167,9 @@ impl Default for Rans {
 pub enum BatteryModel {
     /// Laminar at `reynolds_laminar`.
     Laminar,
-    /// The battery's RANS model ([`Rans`], k-epsilon by default) at `reynolds_turbulent`.
-    KEpsilon,
+    /// The battery's RANS model (k-epsilon by default, `--model`; a row's own `model` names it)
+    /// at `reynolds_turbulent`. Written `"rans"`: it was `"k-epsilon"` whatever model ran.
+    Rans,
 }
 
 /// One solve of the battery.
@@ -202,7 +203,7 @@ impl DesignerPort {
     pub fn velocity(&self, p: &Point) -> f64 {
         let re = match p.model {
             BatteryModel::Laminar => self.reynolds_laminar,
-            BatteryModel::KEpsilon => self.reynolds_turbulent,
+            BatteryModel::Rans => self.reynolds_turbulent,
         };
         let port_velocity = re * WATER.1 / WATER.0 / self.port_diameter_m;
         let area_ratio = (self.port_diameter_m / self.reservoir_diameter_m).powi(2);
@@ -223,7 +224,7 @@ impl DesignerPort {
     pub fn case_toml_with(&self, p: &Point, rans: &Rans) -> String {
         let mesh = rans
             .first_cell_yplus
-            .filter(|_| p.model == BatteryModel::KEpsilon)
+            .filter(|_| p.model == BatteryModel::Rans)
             .map_or(String::new(), |y| {
                 format!("[mesh]\nfirst_cell_yplus = {y}\n")
             });
@@ -246,7 +247,7 @@ impl DesignerPort {
             outlet = self.outlet.toml(),
             model = match p.model {
                 BatteryModel::Laminar => "laminar",
-                BatteryModel::KEpsilon => rans.model,
+                BatteryModel::Rans => rans.model,
             },
             v = self.velocity(p),
             ends = if p.closed { "closed" } else { "open" },
@@ -258,7 +259,7 @@ impl DesignerPort {
 pub fn points(ports: &[DesignerPort]) -> Vec<Point> {
     let mut out = Vec::new();
     for port in 0..ports.len() {
-        for model in [BatteryModel::Laminar, BatteryModel::KEpsilon] {
+        for model in [BatteryModel::Laminar, BatteryModel::Rans] {
             for closed in [true, false] {
                 for reverse in [false, true] {
                     out.push(Point {
@@ -305,7 +306,7 @@ pub fn solve_point(port: &DesignerPort, p: &Point, rans: &Rans) -> Row {
     let start = Instant::now();
     let model = match p.model {
         BatteryModel::Laminar => "laminar",
-        BatteryModel::KEpsilon => rans.model,
+        BatteryModel::Rans => rans.model,
     }
     .to_string();
     let outcome = Case::from_toml(&port.case_toml_with(p, rans)).and_then(|case| {
