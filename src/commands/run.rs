@@ -30,10 +30,8 @@ pub const SPREAD_MODEL: &str = "k-epsilon";
 
 /// The second model's answer beside the first's on one port.
 struct SpreadResult {
-    /// The second model's name.
+    /// The second model's name (its answers are the `model_spread` of the table's rows).
     model: String,
-    /// Per table row: velocity (m/s), the case model's c (N s/m) and the second model's answer.
-    rows: Vec<(f64, f64, Option<crate::output::table::ModelSpread>)>,
     /// The notch of the same absorber with the second model's damping table.
     notch: Option<dynamics::sweep::Notch>,
 }
@@ -188,17 +186,6 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
         };
         let spread = SpreadResult {
             model: SPREAD_MODEL.to_string(),
-            rows: result
-                .points
-                .iter()
-                .zip(&spread)
-                .map(|(p, s)| {
-                    let spread = s
-                        .as_ref()
-                        .map(|s| crate::output::table::ModelSpread::of(p, s));
-                    (p.velocity_m_s, p.damping_n_s_m, spread)
-                })
-                .collect(),
             notch: spread_notch,
         };
         let sharp_inlet_share = (case.flow.model.name() == "k-omega-sst"
@@ -513,14 +500,16 @@ fn model_spread(ports: &[PortResult]) -> String {
     ));
     let mut outside = 0;
     for p in ports {
-        for (v, c, second) in &p.spread.rows {
-            let row = match second {
+        for table_row in &p.table.rows {
+            let (v, c) = (table_row.row.velocity_m_s, table_row.row.damping_n_s_m);
+            let row = match table_row.model_spread.as_ref().and_then(Option::as_ref) {
                 Some(s) => {
                     outside += usize::from(!s.yplus_in_wall_range);
                     format!(
-                        "{:.4e} | {:+.1} % | {:.1}{}",
+                        "{:.4e} | {} | {:.1}{}",
                         s.damping_n_s_m,
-                        100.0 * (s.damping_n_s_m / c - 1.0),
+                        s.damping_relative_difference
+                            .map_or("-".to_string(), |d| format!("{:+.1} %", 100.0 * d)),
                         s.yplus_bore_mean,
                         if s.yplus_in_wall_range {
                             ""
