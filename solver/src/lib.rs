@@ -15,7 +15,8 @@
 //! - [`momentum`] and [`u_eqn`]: the momentum equation's terms and the predictor's matrix with
 //!   `a()`, `h()` and the Rhie-Chow `flux()`; [`pressure`]: the correction's kernels;
 //! - [`simple`]: the solver of one case and its named steps (momentum predictor, pressure
-//!   corrector, turbulence update); [`steady`]: the steady loop, SIMPLEC with pseudo-transient
+//!   corrector, turbulence update); [`coupling`]: the pressure-velocity algorithm that runs those
+//!   steps as one outer iteration, SIMPLEC its first; [`steady`]: the steady loop, SIMPLEC with pseudo-transient
 //!   continuation as its fallback; [`transient`]: the time loop; [`periodic`]: the time loop
 //!   under a periodic boundary drive until its cycles repeat; [`stop`] and [`monitor`]: when a
 //!   loop stops; [`statistics`]: the mean of a time loop's series and its confidence interval;
@@ -30,6 +31,7 @@
 
 pub mod anderson;
 pub mod boundary;
+pub mod coupling;
 pub mod cycle;
 pub mod error;
 pub mod field;

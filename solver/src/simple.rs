@@ -4,11 +4,14 @@
 //! One iteration is the momentum predictor with the current pressure
 //! ([`SimpleSolver::momentum_predictor`]), the pressure corrector with Rhie-Chow fluxes
 //! ([`SimpleSolver::pressure_corrector`]) and the turbulence update
-//! ([`SimpleSolver::correct_turbulence`]); the steady loop of [`crate::steady`] calls them with
-//! relaxation or a pseudo time step. A residual or a field that turns non-finite or exceeds the
-//! limit stops the iteration with [`SolverError::Diverged`], naming the iteration and the equation.
+//! ([`SimpleSolver::correct_turbulence`]); the solver's pressure-velocity algorithm
+//! ([`crate::coupling`]) runs them as one outer iteration, which every loop calls with
+//! relaxation, a pseudo time step or a time step. A residual or a field that turns non-finite or
+//! exceeds the limit stops the iteration with [`SolverError::Diverged`], naming the iteration and
+//! the equation.
 
 use crate::boundary::{Backflow, BoundarySet, Condition, PatchCondition};
+use crate::coupling::{OuterStep, PressureVelocity, Simplec};
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::flow::{Flow, Residuals};
@@ -22,6 +25,7 @@ use crate::settings::{Fluid, SolverSettings};
 use crate::turbulence::{TurbulenceInputs, TurbulenceModel, TurbulenceTime};
 use crate::u_eqn::{FluxInputs, Inertia, UEqn};
 use geometry::{PatchKind, R, Z};
+use std::sync::Arc;
 
 /// A SIMPLE(C) solver bound to one mesh, fluid, boundary set and settings.
 #[derive(Debug)]
@@ -56,6 +60,8 @@ pub struct SimpleSolver {
     grad_p: Option<Vec<[f64; 2]>>,
     /// The turbulence model, when the flow is turbulent.
     pub turbulence: Option<Box<dyn TurbulenceModel>>,
+    /// The pressure-velocity algorithm every outer iteration runs ([`Simplec`] unless replaced).
+    pub algorithm: Arc<dyn PressureVelocity>,
 }
 
 impl SimpleSolver {
@@ -117,6 +123,7 @@ impl SimpleSolver {
             grad_u: None,
             grad_p: None,
             turbulence: None,
+            algorithm: Arc::new(Simplec),
             mesh,
         };
         let flow = solver.initial_flow(0.0);
@@ -389,72 +396,18 @@ impl SimpleSolver {
         }
     }
 
-    /// One outer iteration with `inertia` in the momentum predictor and the turbulence relaxed by
-    /// `relax_turbulence`; returns its residuals. It continues from the state the previous
-    /// iteration left (the previous fluxes for Rhie-Chow, the velocity gradients), which a solve
+    /// One outer iteration of `flow` by the solver's pressure-velocity algorithm
+    /// ([`crate::coupling`]): the one step every loop advances the flow by. Each iteration
+    /// reads the Rhie-Chow history and velocity gradients the previous one left, which a solve
     /// and [`SimpleSolver::potential_flow`] reset: a caller that replaces `flow` between
     /// iterations must start through one of them.
-    pub fn iterate(
+    pub fn outer_iteration(
         &mut self,
         flow: &mut Flow,
-        iteration: usize,
-        inertia: Inertia,
-        relax_turbulence: f64,
+        step: &OuterStep,
     ) -> Result<Residuals, SolverError> {
-        self.iterate_outer(flow, iteration, inertia, relax_turbulence, true)
-    }
-
-    /// [`SimpleSolver::iterate`], with the turbulence update left out when `turbulence` is false
-    /// (the turbulence residuals are then zero: nothing was solved).
-    pub fn iterate_outer(
-        &mut self,
-        flow: &mut Flow,
-        iteration: usize,
-        inertia: Inertia,
-        relax_turbulence: f64,
-        turbulence: bool,
-    ) -> Result<Residuals, SolverError> {
-        let [u_z, u_r] = self.momentum_predictor(flow, iteration, inertia)?;
-        let continuity = self.pressure_corrector(flow, iteration)?;
-        if !turbulence {
-            // The next predictor takes the gradients of this iteration's velocity.
-            self.grad_u = None;
-            return finite(flow, iteration).map(|_| Residuals {
-                iteration,
-                u_z,
-                u_r,
-                continuity,
-                turbulence: [0.0; 2],
-            });
-        }
-        // A time step's rho V / dt, for the turbulence fields as for the momentum (steady: none).
-        let rate: Vec<f64> = match inertia {
-            Inertia::Transient { dt_s, levels, .. } if levels.turbulence.is_some() => {
-                let rho = self.fluid.density_kg_m3;
-                let volume = &self.mesh.mesh.cell_volume;
-                volume.iter().map(|v| rho * v / dt_s).collect()
-            }
-            _ => Vec::new(),
-        };
-        let time = match inertia {
-            Inertia::Transient { scheme, levels, .. } => {
-                levels.turbulence.as_ref().map(|t| TurbulenceTime {
-                    rate: &rate,
-                    scheme,
-                    old: [[&t[0][0][..], &t[1][0][..]], [&t[0][1][..], &t[1][1][..]]],
-                })
-            }
-            _ => None,
-        };
-        let turbulence = self.correct_turbulence(flow, iteration, relax_turbulence, time)?;
-        finite(flow, iteration)?;
-        Ok(Residuals {
-            iteration,
-            u_z,
-            u_r,
-            continuity,
-            turbulence,
-        })
+        let algorithm = Arc::clone(&self.algorithm);
+        algorithm.outer_iteration(self, flow, step)
     }
 
     /// One SIMPLEC iteration with the settings' relaxation (the fast path of the steady loop).
@@ -466,8 +419,13 @@ impl SimpleSolver {
         let inertia = Inertia::Relaxed {
             alpha: self.settings.relax_u,
         };
-        let relax_turbulence = self.settings.relax_turbulence_at(iteration);
-        self.iterate(flow, iteration, inertia, relax_turbulence)
+        let step = OuterStep {
+            iteration,
+            inertia,
+            relax_turbulence: self.settings.relax_turbulence_at(iteration),
+            turbulence: true,
+        };
+        self.outer_iteration(flow, &step)
     }
 
     /// The momentum predictor (OpenFOAM's `UEqn.H`): assemble with the current pressure and the
@@ -650,7 +608,7 @@ impl SimpleSolver {
 }
 
 /// A non-finite velocity or pressure is a divergence.
-fn finite(flow: &Flow, iteration: usize) -> Result<(), SolverError> {
+pub(crate) fn finite(flow: &Flow, iteration: usize) -> Result<(), SolverError> {
     if flow.u[Z].is_finite() && flow.u[R].is_finite() && flow.p.is_finite() {
         Ok(())
     } else {

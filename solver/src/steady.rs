@@ -12,6 +12,7 @@
 //! recorded in the solution, and the answer's kind is what the stop criterion found, never more.
 
 use crate::anderson::Anderson;
+use crate::coupling::OuterStep;
 use crate::error::SolverError;
 use crate::flow::{Flow, Residuals};
 use crate::monitor::{Approach, Convergence, IntegralMonitor, Sample};
@@ -357,8 +358,13 @@ impl SimpleSolver {
         let mut back_offs = 0;
         for it in first..first + stop.max_iterations {
             let relax_turbulence = self.settings.relax_turbulence_at(it + 1 - first);
-            let inertia = Inertia::PseudoTime { courant };
-            let trend = match self.iterate(flow, it, inertia, relax_turbulence) {
+            let step = OuterStep {
+                iteration: it,
+                inertia: Inertia::PseudoTime { courant },
+                relax_turbulence,
+                turbulence: true,
+            };
+            let trend = match self.outer_iteration(flow, &step) {
                 Ok(r) => {
                     if let Some(end) = self.record(flow, &r, stop, record, observe, false) {
                         return end;

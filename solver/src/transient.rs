@@ -8,6 +8,7 @@
 //! until the time means of dp_total and the port force over whole periods have settled, and
 //! reports them with their range and the dominant frequency.
 
+use crate::coupling::OuterStep;
 use crate::cycle::{whole_periods, CycleStats};
 use crate::error::SolverError;
 use crate::flow::{Flow, Residuals, TimeLevels};
@@ -200,14 +201,13 @@ impl SimpleSolver {
                 alpha,
                 levels,
             };
-            let turbulence = final_pass || !controls.turbulence_on_final_only;
-            let r = self.iterate_outer(
-                flow,
-                first_iteration + outer,
+            let step = OuterStep {
+                iteration: first_iteration + outer,
                 inertia,
-                controls.relax_turbulence,
-                turbulence,
-            )?;
+                relax_turbulence: controls.relax_turbulence,
+                turbulence: final_pass || !controls.turbulence_on_final_only,
+            };
+            let r = self.outer_iteration(flow, &step)?;
             out.push(r);
             if final_pass {
                 break;
