@@ -159,11 +159,11 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
                             radius_m: inlet_radius,
                         },
                     },
-                    turbulence,
+                    turbulence: turbulence.clone(),
                 }),
                 (PatchKind::Outlet, EndsKind::Open) => Box::new(PressureOutlet {
                     pressure_pa: 0.0,
-                    backflow_turbulence: turbulence,
+                    backflow_turbulence: turbulence.clone(),
                 }),
                 (PatchKind::Sleeve, _) => Box::new(Wall {
                     velocity_m_s: [if case.flow.sleeve_moving { u } else { 0.0 }, 0.0],
@@ -178,9 +178,9 @@ pub fn patch_conditions(case: &Case, mesh: &Mesh, u: f64) -> Vec<Box<dyn PatchCo
 }
 
 /// The turbulence model's inlet values of `case` at bulk velocity `u` (m/s), from its intensity
-/// and length scale (k-epsilon: `[k, epsilon]`); zero in laminar flow.
-pub fn inlet_turbulence_of(case: &Case, u: f64) -> [f64; 2] {
-    case.flow.model.turbulence().map_or([0.0; 2], |m| {
+/// and length scale (k-epsilon: `[k, epsilon]`); none in laminar flow.
+pub fn inlet_turbulence_of(case: &Case, u: f64) -> Vec<f64> {
+    case.flow.model.turbulence().map_or(Vec::new(), |m| {
         (m.inlet)(
             u,
             case.flow.turbulence_intensity,
@@ -208,7 +208,7 @@ pub fn solver_on_mesh(case: &Case, mesh: Mesh, u: f64) -> anyhow::Result<SimpleS
     let patches = patch_conditions(case, &mesh, u);
     let mut solver = SimpleSolver::new(FvMesh::new(mesh), case.fluid, case.solver, patches)?;
     if let Some(model) = case.flow.model.turbulence() {
-        solver.enable_turbulence(model, inlet_turbulence_of(case, u));
+        solver.enable_turbulence(model, &inlet_turbulence_of(case, u));
     }
     Ok(solver)
 }
@@ -343,9 +343,10 @@ fn summarise(
     let (sp, sv) = report::wall_force_z(mesh, flow, s.mu_face(), PatchKind::Sleeve);
     // Mirrored solves ran in z' = z_max - z: pressure drops along the flow and forces along +z' flip.
     let sign = v.signum();
-    let last = *sol
+    let last = sol
         .history
         .last()
+        .cloned()
         .ok_or_else(|| anyhow::anyhow!("no iterations were run"))?;
     let q = quality::quality(&mesh.mesh);
     let port_z = mesh

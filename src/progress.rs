@@ -34,7 +34,7 @@ impl Progress {
             "{} iter {:>5}  U_z {:9.3e}  U_r {:9.3e}  continuity {:9.3e}",
             self.label, r.iteration, r.u_z, r.u_r, r.continuity
         );
-        for (name, value) in self.equations.iter().zip(r.turbulence) {
+        for (name, value) in self.equations.iter().zip(&r.turbulence) {
             line.push_str(&format!("  {name} {value:9.3e}"));
         }
         let mut err = std::io::stderr();

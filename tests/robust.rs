@@ -188,8 +188,10 @@ fn backflow_through_the_open_outlet_enters_at_rest_with_the_inlet_turbulence() {
     let case = Case::from_toml(&text).unwrap();
     let solved = pipeline::solve(&case, 0.05, |_| {}).unwrap();
     let (m, f) = (&solved.solver.mesh, &solved.solution.flow);
-    let [k, eps] = solved.solver.turbulence.as_ref().unwrap().fields();
-    let [k_in, eps_in] = pipeline::inlet_turbulence_of(&case, 0.05);
+    let fields = solved.solver.turbulence.as_ref().unwrap().fields();
+    let [k, eps] = [fields[0], fields[1]];
+    let inlet = pipeline::inlet_turbulence_of(&case, 0.05);
+    let [k_in, eps_in] = [inlet[0], inlet[1]];
     let ni = m.n_internal();
     let outlet = m.mesh.patch(geometry::PatchKind::Outlet).unwrap();
     let mut backflow = 0;

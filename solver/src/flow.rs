@@ -46,7 +46,7 @@ impl Flow {
 }
 
 /// Normalised residuals of one outer iteration.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Residuals {
     /// Outer iteration, from 1.
     pub iteration: usize,
@@ -56,37 +56,37 @@ pub struct Residuals {
     pub u_r: f64,
     /// Continuity: sum of cell mass imbalances of the predicted fluxes over the inlet mass flux.
     pub continuity: f64,
-    /// The turbulence model's two equations, in its order (k-epsilon: k, epsilon; 0 for laminar
+    /// The turbulence model's equations, in its order (k-epsilon: k, epsilon; none in laminar
     /// flow).
-    pub turbulence: [f64; 2],
+    pub turbulence: Vec<f64>,
 }
 
 impl std::fmt::Display for Residuals {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "u_z {:.2e}, u_r {:.2e}, continuity {:.2e}, turbulence {:.2e} / {:.2e}",
-            self.u_z, self.u_r, self.continuity, self.turbulence[0], self.turbulence[1]
-        )
+            "u_z {:.2e}, u_r {:.2e}, continuity {:.2e}",
+            self.u_z, self.u_r, self.continuity
+        )?;
+        for (i, r) in self.turbulence.iter().enumerate() {
+            let sep = if i == 0 { ", turbulence" } else { " /" };
+            write!(f, "{sep} {r:.2e}")?;
+        }
+        Ok(())
     }
 }
 
 impl Residuals {
     /// The largest residual.
     pub fn max(&self) -> f64 {
-        self.u_z
-            .max(self.u_r)
-            .max(self.continuity)
-            .max(self.turbulence[0])
-            .max(self.turbulence[1])
+        self.transport().max(self.continuity)
     }
 
     /// The largest residual but continuity's (momentum and turbulence).
     pub fn transport(&self) -> f64 {
-        self.u_z
-            .max(self.u_r)
-            .max(self.turbulence[0])
-            .max(self.turbulence[1])
+        self.turbulence
+            .iter()
+            .fold(self.u_z.max(self.u_r), |m, &r| m.max(r))
     }
 }
 
@@ -101,6 +101,6 @@ pub struct TimeLevels {
     pub phi: [Vec<f64>; 2],
     /// `rho ubar_f . S_f` of the level's velocity per internal face, kg/s per radian.
     pub interp: [Vec<f64>; 2],
-    /// Per level, the cell values of the turbulence model's two fields in turbulent flow.
-    pub turbulence: Option<[[Vec<f64>; 2]; 2]>,
+    /// Per level, the cell values of each of the turbulence model's fields in turbulent flow.
+    pub turbulence: Option<[Vec<Vec<f64>>; 2]>,
 }

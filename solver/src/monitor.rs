@@ -116,10 +116,14 @@ impl Approach {
                 })
                 .fold(0.0, f64::max)
         };
-        let components =
-            |r: &Residuals| [r.u_z, r.u_r, r.continuity, r.turbulence[0], r.turbulence[1]];
+        let components = |r: &Residuals| -> Vec<f64> {
+            [r.u_z, r.u_r, r.continuity]
+                .into_iter()
+                .chain(r.turbulence.iter().copied())
+                .collect()
+        };
         let mut rho = 0.0f64;
-        for c in 0..5 {
+        for c in 0..components(&r[RATE_WINDOW - 1]).len() {
             if components(&r[RATE_WINDOW - 1])[c] >= tolerance {
                 let v: Vec<f64> = r.iter().map(|r| components(r)[c]).collect();
                 rho = rho.max(slowest(&v));
@@ -268,7 +272,7 @@ mod tests {
             u_z: r,
             u_r: r,
             continuity: r,
-            turbulence: [r, r],
+            turbulence: vec![r, r],
         }
     }
 

@@ -42,8 +42,9 @@ pub struct SimpleSolver {
     pub reference_cell: Option<usize>,
     pub(crate) pressure_driven: Vec<bool>,
     /// Pressure-driven boundary faces with backflow conditions: (boundary index, the outflow
-    /// conditions on (u_z, u_r) and the turbulence fields, the backflow's).
-    backflow: Vec<(usize, [Condition; 2], [Condition; 2], Backflow)>,
+    /// conditions on (u_z, u_r), the backflow's); the turbulence fields' outflow conditions are
+    /// the patch's.
+    backflow: Vec<(usize, [Condition; 2], Backflow)>,
     pub(crate) mu_face: Vec<f64>,
     pub(crate) mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
@@ -94,7 +95,7 @@ impl SimpleSolver {
             if let (Some(back), true) = (cond.backflow(), cond.pressure().is_fixed()) {
                 for f in patch.faces() {
                     let outflow_u = cond.velocity(mesh.mesh.face_centre[f]);
-                    backflow.push((f - ni, outflow_u, cond.turbulence(), back));
+                    backflow.push((f - ni, outflow_u, back.clone()));
                 }
             }
         }
@@ -153,7 +154,7 @@ impl SimpleSolver {
             ));
         }
         let ni = mesh.n_internal();
-        for (b, outflow_u, _, _) in self.backflow.iter_mut() {
+        for (b, outflow_u, _) in self.backflow.iter_mut() {
             *outflow_u = boundaries
                 .of_face(mesh, ni + *b)
                 .velocity(mesh.mesh.face_centre[ni + *b]);
@@ -183,7 +184,7 @@ impl SimpleSolver {
 
     /// Switches on the turbulence model `model` (its registry entry), starting from uniform
     /// initial fields (the model's units).
-    pub fn enable_turbulence(&mut self, model: &crate::turbulence::ModelEntry, initial: [f64; 2]) {
+    pub fn enable_turbulence(&mut self, model: &crate::turbulence::ModelEntry, initial: &[f64]) {
         let m = (model.build)(&self.mesh, &self.boundaries, &self.fluid, initial);
         let (cell, face) = m.effective_viscosity(&self.mesh, &self.fluid);
         self.mu_cell = cell;
@@ -487,18 +488,20 @@ impl SimpleSolver {
             return;
         }
         let ni = self.mesh.n_internal();
-        for &(b, outflow_u, outflow_t, back) in &self.backflow {
-            let (u, t) = if flow.phi[ni + b] < 0.0 {
-                (back.velocity, back.turbulence)
-            } else {
-                (outflow_u, outflow_t)
-            };
+        for (b, outflow_u, back) in &self.backflow {
+            let b = *b;
+            let inflow = flow.phi[ni + b] < 0.0;
+            let u = if inflow { back.velocity } else { *outflow_u };
             for c in [Z, R] {
                 flow.u[c].conditions[b] = u[c];
             }
             if let Some(model) = self.turbulence.as_mut() {
-                for (field, condition) in model.fields_mut().into_iter().zip(t) {
-                    field.conditions[b] = condition;
+                let patch = self.boundaries.of_face(&self.mesh, ni + b);
+                for (i, field) in model.fields_mut().into_iter().enumerate() {
+                    field.conditions[b] = match back.turbulence.get(i) {
+                        Some(&condition) if inflow => condition,
+                        _ => patch.turbulence(i),
+                    };
                 }
             }
         }
@@ -578,10 +581,10 @@ impl SimpleSolver {
         iteration: usize,
         relax: f64,
         time: Option<TurbulenceTime>,
-    ) -> Result<[f64; 2], SolverError> {
+    ) -> Result<Vec<f64>, SolverError> {
         let mesh = &self.mesh;
         let grad_u = green_gauss_vector(mesh, &flow.u);
-        let mut residuals = [0.0; 2];
+        let mut residuals = Vec::new();
         if let Some(model) = self.turbulence.as_mut() {
             residuals = model.correct(&TurbulenceInputs {
                 mesh,
@@ -597,7 +600,7 @@ impl SimpleSolver {
             let (cell, face) = model.effective_viscosity(mesh, &self.fluid);
             self.mu_cell = cell;
             self.mu_face = face;
-            for (name, r) in model.equations().into_iter().zip(residuals) {
+            for (&name, &r) in model.equations().iter().zip(&residuals) {
                 check(iteration, name, r, &self.settings)?;
             }
             flow.sync_k(model.k());

@@ -421,7 +421,7 @@ impl SimpleSolver {
         extrapolate: bool,
     ) -> Option<PhaseEnd> {
         observe(r);
-        record.history.push(*r);
+        record.history.push(r.clone());
         let seconds = record.start.elapsed().as_secs_f64();
         let rho = self.fluid.density_kg_m3;
         let sample = Sample::of(&self.mesh, flow, rho, &self.mu_face, r.iteration, seconds);
@@ -471,8 +471,9 @@ impl SimpleSolver {
     fn state_blocks(&self) -> Vec<usize> {
         let (nc, nf) = (self.mesh.n_cells(), self.mesh.mesh.n_faces());
         let mut blocks = vec![nc, nc, nc, nf];
-        if self.turbulence.is_some() {
-            blocks.extend([nc, nc, nc]);
+        if let Some(model) = &self.turbulence {
+            // Each transported field and mu_t.
+            blocks.extend(vec![nc; model.base().fields.len() + 1]);
         }
         blocks
     }
@@ -487,9 +488,9 @@ impl SimpleSolver {
         x.extend_from_slice(&flow.p.internal);
         x.extend_from_slice(&flow.phi);
         if let Some(model) = &self.turbulence {
-            let [a, b] = model.fields();
-            x.extend_from_slice(&a.internal);
-            x.extend_from_slice(&b.internal);
+            for field in model.fields() {
+                x.extend_from_slice(&field.internal);
+            }
             x.extend_from_slice(model.mu_t());
         }
         x
@@ -513,13 +514,15 @@ impl SimpleSolver {
             for (v, g) in x[start..].iter_mut().zip(&g[start..]) {
                 *v = v.max(POSITIVE_FLOOR * g);
             }
-            let ([a, b], mu_t, _) = model.state_mut();
-            for (k, field) in [a, b].into_iter().enumerate() {
+            let base = model.base_mut();
+            let n_fields = base.fields.len();
+            for (k, field) in base.fields.iter_mut().enumerate() {
                 let offset = start + k * nc;
                 field.internal.copy_from_slice(&x[offset..offset + nc]);
                 field.update_boundary(mesh);
             }
-            mu_t.copy_from_slice(&x[start + 2 * nc..start + 3 * nc]);
+            let offset = start + n_fields * nc;
+            base.mu_t.copy_from_slice(&x[offset..offset + nc]);
             let (cell, face) = model.effective_viscosity(mesh, &self.fluid);
             self.mu_cell = cell;
             self.mu_face = face;

@@ -264,7 +264,7 @@ mod tests {
             u_z: momentum,
             u_r: momentum,
             continuity,
-            turbulence: [0.0; 2],
+            turbulence: vec![0.0; 2],
         }
     }
 

@@ -208,16 +208,17 @@ impl SimpleSolver {
                 turbulence: final_pass || !controls.turbulence_on_final_only,
             };
             let r = self.outer_iteration(flow, &step)?;
+            let largest = r.max();
             out.push(r);
             if final_pass {
                 break;
             }
             final_pass =
-                r.max() < controls.outer_tolerance || outer + 2 == controls.outer_correctors;
+                largest < controls.outer_tolerance || outer + 2 == controls.outer_correctors;
         }
         if controls.turbulence_on_final_only {
-            if let Some(last) = out.last().map(|r| r.turbulence) {
-                out.iter_mut().for_each(|r| r.turbulence = last);
+            if let Some(last) = out.last().map(|r| r.turbulence.clone()) {
+                out.iter_mut().for_each(|r| r.turbulence.clone_from(&last));
             }
         }
         Ok(out)
@@ -366,7 +367,7 @@ impl SimpleSolver {
         let turbulence_now = self
             .turbulence
             .as_ref()
-            .map(|model| model.fields().map(|f| f.internal.clone()));
+            .map(|model| model.fields().iter().map(|f| f.internal.clone()).collect());
         match previous {
             Some(p) => {
                 let [u_n, _] = p.u;

@@ -40,7 +40,9 @@ pub fn write_history(path: &Path, solved: &Solved) -> anyhow::Result<()> {
             "{},{:.6},{:.6e},{:.6e},{:.6e}",
             r.iteration, s.seconds, r.u_z, r.u_r, r.continuity
         )?;
-        for t in &r.turbulence[..equations.len()] {
+        for i in 0..equations.len() {
+            // An iteration that left the turbulence out solved nothing there: 0.
+            let t = r.turbulence.get(i).copied().unwrap_or(0.0);
             write!(text, ",{t:.6e}")?;
         }
         writeln!(

@@ -97,7 +97,7 @@ pub fn write_fields(path: &Path, solved: &Solved, density_kg_m3: f64) -> anyhow:
     let nu_t: Vec<f64>;
     if let Some(model) = &solved.solver.turbulence {
         nu_t = model.mu_t().iter().map(|m| m / density_kg_m3).collect();
-        for (name, f) in model.equations().into_iter().zip(model.fields()) {
+        for (name, f) in model.equations().iter().zip(model.fields()) {
             fields.push(field(name, 1, &f.internal));
         }
         fields.push(field("nu_t", 1, &nu_t));

@@ -255,7 +255,10 @@ fn write_case(case: &Case, v: f64, mesh: &Mesh, dir: &Path, run: Run) -> anyhow:
     // v1912 has no two-layer k-epsilon: its nearest is Spalding's nut with epsilon's low-Re
     // correction (2 nu k / y^2 and G = 0 below y+ 11.53).
     let two_layer = case.flow.model.name() == solver::turbulence::k_epsilon::ENTRY_TWO_LAYER.name;
-    let [k_in, second_in] = crate::pipeline::inlet_turbulence_of(case, u);
+    // The exported models are two-equation ones (k first); a laminar case writes no turbulence.
+    let inlet = crate::pipeline::inlet_turbulence_of(case, u);
+    let value = |i: usize| inlet.get(i).copied().unwrap_or(0.0);
+    let (k_in, second_in) = (value(0), value(1));
     let sleeve_u = if case.flow.sleeve_moving { u } else { 0.0 };
     let field =
         |name: &str, class: &str, dims: &str, internal: &str, bcs: &[(&str, String)]| -> String {

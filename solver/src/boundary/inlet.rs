@@ -16,14 +16,15 @@ pub enum InletProfile {
 }
 
 /// A velocity inlet with bulk velocity `mean_m_s` (positive into the domain along +z).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct VelocityInlet {
     /// Bulk (area-averaged) axial velocity, m/s.
     pub mean_m_s: f64,
     /// Distribution over the plane.
     pub profile: InletProfile,
-    /// Inlet turbulence kinetic energy k, m^2/s^2, and dissipation epsilon, m^2/s^3.
-    pub turbulence: [f64; 2],
+    /// The incoming stream's value of each transported turbulence field, in the model's
+    /// equation order (k-epsilon: k in m^2/s^2, epsilon in m^2/s^3).
+    pub turbulence: Vec<f64>,
 }
 
 impl PatchCondition for VelocityInlet {
@@ -43,10 +44,9 @@ impl PatchCondition for VelocityInlet {
     fn pressure(&self) -> Condition {
         Condition::ZeroGradient
     }
-    fn turbulence(&self) -> [Condition; 2] {
-        [
-            Condition::FixedValue(self.turbulence[0]),
-            Condition::FixedValue(self.turbulence[1]),
-        ]
+    fn turbulence(&self, field: usize) -> Condition {
+        self.turbulence
+            .get(field)
+            .map_or(Condition::ZeroGradient, |&v| Condition::FixedValue(v))
     }
 }

@@ -66,9 +66,10 @@ pub trait PatchCondition: std::fmt::Debug + Send + Sync {
     fn velocity(&self, centre: [f64; 2]) -> [Condition; 2];
     /// Condition on the static pressure.
     fn pressure(&self) -> Condition;
-    /// Conditions on (k, epsilon); walls leave both to the wall functions.
-    fn turbulence(&self) -> [Condition; 2] {
-        [Condition::ZeroGradient, Condition::ZeroGradient]
+    /// Condition on the turbulence model's transported field number `field` (in its equation
+    /// order); walls leave every field to the wall treatment.
+    fn turbulence(&self, _field: usize) -> Condition {
+        Condition::ZeroGradient
     }
     /// The wall velocity (z, r) in m/s when the patch is a no-slip wall.
     fn wall_velocity(&self) -> Option<[f64; 2]> {
@@ -82,12 +83,12 @@ pub trait PatchCondition: std::fmt::Debug + Send + Sync {
 }
 
 /// The conditions of a pressure-driven face while flow enters through it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Backflow {
     /// On (u_z, u_r).
     pub velocity: [Condition; 2],
-    /// On (k, epsilon).
-    pub turbulence: [Condition; 2],
+    /// On each transported turbulence field, in the model's equation order.
+    pub turbulence: Vec<Condition>,
 }
 
 /// One condition per mesh patch, in mesh patch order.

@@ -7,12 +7,13 @@
 use super::{Backflow, Condition, PatchCondition};
 
 /// A fixed static pressure `pressure_pa` (gauge, Pa).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PressureOutlet {
     /// Static pressure on the plane, Pa.
     pub pressure_pa: f64,
-    /// `[k, epsilon]` of fluid that enters through the plane, m^2/s^2 and m^2/s^3.
-    pub backflow_turbulence: [f64; 2],
+    /// The turbulence fields' values in fluid that enters through the plane, in the model's
+    /// equation order (k-epsilon: k in m^2/s^2, epsilon in m^2/s^3).
+    pub backflow_turbulence: Vec<f64>,
 }
 
 impl PatchCondition for PressureOutlet {
@@ -26,10 +27,13 @@ impl PatchCondition for PressureOutlet {
         Condition::FixedValue(self.pressure_pa)
     }
     fn backflow(&self) -> Option<Backflow> {
-        let [k, epsilon] = self.backflow_turbulence;
         Some(Backflow {
             velocity: [Condition::FixedValue(0.0), Condition::FixedValue(0.0)],
-            turbulence: [Condition::FixedValue(k), Condition::FixedValue(epsilon)],
+            turbulence: self
+                .backflow_turbulence
+                .iter()
+                .map(|&v| Condition::FixedValue(v))
+                .collect(),
         })
     }
 }

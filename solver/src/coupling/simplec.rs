@@ -32,12 +32,16 @@ impl PressureVelocity for Simplec {
         if !step.turbulence {
             // The next predictor takes the gradients of this iteration's velocity.
             solver.grad_u = None;
+            let equations = solver
+                .turbulence
+                .as_ref()
+                .map_or(0, |m| m.equations().len());
             return finite(flow, iteration).map(|_| Residuals {
                 iteration,
                 u_z,
                 u_r,
                 continuity,
-                turbulence: [0.0; 2],
+                turbulence: vec![0.0; equations],
             });
         }
         // A time step's rho V / dt, for the turbulence fields as for the momentum (steady: none).
@@ -49,12 +53,24 @@ impl PressureVelocity for Simplec {
             }
             _ => Vec::new(),
         };
+        // Per transported field, its levels n and n-1.
+        let old: Vec<[&[f64]; 2]> = match step.inertia {
+            Inertia::Transient { levels, .. } => {
+                levels.turbulence.as_ref().map_or(Vec::new(), |t| {
+                    t[0].iter()
+                        .zip(&t[1])
+                        .map(|(n, n1)| [&n[..], &n1[..]])
+                        .collect()
+                })
+            }
+            _ => Vec::new(),
+        };
         let time = match step.inertia {
-            Inertia::Transient { scheme, levels, .. } => {
-                levels.turbulence.as_ref().map(|t| TurbulenceTime {
+            Inertia::Transient { scheme, levels, .. } if levels.turbulence.is_some() => {
+                Some(TurbulenceTime {
                     rate: &rate,
                     scheme,
-                    old: [[&t[0][0][..], &t[1][0][..]], [&t[0][1][..], &t[1][1][..]]],
+                    old: &old,
                 })
             }
             _ => None,

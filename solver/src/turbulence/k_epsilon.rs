@@ -20,16 +20,15 @@
 //! iterate drives epsilon to its floor with k finite, `k^2 / eps` would otherwise make a cell's
 //! `a_P` so large that the pressure correction loses it (its `D = V / a_P` tends to 0).
 
+use super::eddy_viscosity::{tangential, wall_slip, EddyViscosity};
 use super::equation::{blend_values, check_finite, fix_values, solve_bounded, strain, transport};
 use super::two_layer::TwoLayer;
-use super::wall_functions::{WallFace, WallFunction, WallValues};
+use super::wall_functions::WallFunction;
 use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
 use crate::boundary::BoundarySet;
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::linear::BiCgStab;
-use crate::matrix::FvMatrix;
 use crate::settings::Fluid;
 use crate::terms::ddt::ddt;
 use crate::terms::{explicit_source, implicit_source};
@@ -83,8 +82,8 @@ const INNER_LAYER_EDGE: f64 = 1e-4;
 /// k-epsilon with the two-layer all-y+ near-wall treatment ([`super::two_layer`]).
 pub const ENTRY_TWO_LAYER: ModelEntry = ModelEntry {
     name: "k-epsilon-two-layer",
-    equations: ["k", "epsilon"],
-    inlet: |u, i, l| super::inlet_turbulence(u, i, l, KEpsilonConstants::DEFAULT.c_mu),
+    equations: &["k", "epsilon"],
+    inlet: |u, i, l| super::inlet_turbulence(u, i, l, KEpsilonConstants::DEFAULT.c_mu).to_vec(),
     // Developed pipe friction against Colebrook (BENCHMARKS.md section 7): within 1 % at a
     // first-cell y+ up to 1, 3 % at 2, 7-15 % too high from 3 to 30 (the buffer layer, which one
     // cell cannot resolve), 2 % from 40.
@@ -105,8 +104,8 @@ pub const ENTRY_TWO_LAYER: ModelEntry = ModelEntry {
 /// with `epsilonWallFunction` and `nutkWallFunction` (the cross-check of `export-openfoam`).
 pub const ENTRY: ModelEntry = ModelEntry {
     name: "k-epsilon",
-    equations: ["k", "epsilon"],
-    inlet: |u, i, l| super::inlet_turbulence(u, i, l, KEpsilonConstants::DEFAULT.c_mu),
+    equations: &["k", "epsilon"],
+    inlet: |u, i, l| super::inlet_turbulence(u, i, l, KEpsilonConstants::DEFAULT.c_mu).to_vec(),
     // The log law the wall functions assume holds from y+ of about 30 (Pope 2000, sec. 7.1.4);
     // 100 keeps the wall cell well inside the inner layer of a port bore at Re 1e4-1e5. Below 10
     // the pipe friction rises by 5-76 % (BENCHMARKS.md section 7).
@@ -130,6 +129,11 @@ pub enum NearWall {
     TwoLayer(TwoLayer, Vec<f64>),
 }
 
+/// Index of k among the model's fields.
+const K: usize = 0;
+/// Index of epsilon among the model's fields.
+const EPSILON: usize = 1;
+
 /// State and workspace of the k-epsilon model on one mesh.
 #[derive(Debug)]
 pub struct KEpsilon {
@@ -139,21 +143,8 @@ pub struct KEpsilon {
     pub wall: WallFunction,
     /// Near-wall treatment.
     pub near_wall: NearWall,
-    /// Turbulence kinetic energy, m^2/s^2.
-    pub k: Field,
-    /// Dissipation rate, m^2/s^3.
-    pub epsilon: Field,
-    /// Turbulent (eddy) viscosity per cell, Pa s.
-    pub mu_t: Vec<f64>,
-    /// All wall faces (stationary and moving).
-    pub walls: Vec<WallFace>,
-    /// Wall-function values per entry of `walls`, from the last correction.
-    pub wall_values: Vec<WallValues>,
-    /// Lower bounds on k and epsilon: ten decades below the initial values, only to keep both
-    /// positive (mu_t = rho C_mu k^2 / epsilon) where a bounded solve would round them to zero.
-    floors: [f64; 2],
-    solver: BiCgStab,
-    matrix: FvMatrix,
+    /// The fields k (m^2/s^2) and epsilon (m^2/s^3), mu_t, the walls and the solver.
+    pub base: EddyViscosity,
 }
 
 impl KEpsilon {
@@ -163,43 +154,16 @@ impl KEpsilon {
         mesh: &FvMesh,
         boundaries: &BoundarySet,
         fluid: &Fluid,
-        initial: [f64; 2],
+        initial: &[f64],
     ) -> KEpsilon {
         let constants = KEpsilonConstants::default();
-        let k = Field::new(
-            mesh,
-            initial[0],
-            boundaries.face_conditions(mesh, |c, _| c.turbulence()[0]),
+        let mu_t = eddy_viscosity(
+            fluid.density_kg_m3,
+            fluid.viscosity_pa_s,
+            constants.c_mu,
+            initial[K],
+            initial[EPSILON],
         );
-        let epsilon = Field::new(
-            mesh,
-            initial[1],
-            boundaries.face_conditions(mesh, |c, _| c.turbulence()[1]),
-        );
-        let g = &mesh.mesh;
-        let ni = mesh.n_internal();
-        let mut walls = Vec::new();
-        for (patch, cond) in g.patches.iter().zip(&boundaries.patches) {
-            if cond.wall_velocity().is_some() {
-                for f in patch.faces() {
-                    walls.push(WallFace {
-                        face: f,
-                        cell: g.owner[f],
-                        y_m: mesh.wall_distance[f - ni],
-                    });
-                }
-            }
-        }
-        let mu_t = vec![
-            eddy_viscosity(
-                fluid.density_kg_m3,
-                fluid.viscosity_pa_s,
-                constants.c_mu,
-                initial[0],
-                initial[1]
-            );
-            g.n_cells()
-        ];
         KEpsilon {
             constants,
             wall: WallFunction {
@@ -207,20 +171,13 @@ impl KEpsilon {
                 ..WallFunction::default()
             },
             near_wall: NearWall::LogLaw,
-            k,
-            epsilon,
-            mu_t,
-            wall_values: Vec::new(),
-            walls,
-            floors: [1e-10 * initial[0], 1e-10 * initial[1]],
-            solver: BiCgStab::new(mesh),
-            matrix: FvMatrix::zeros(mesh),
+            base: EddyViscosity::new(mesh, boundaries, initial, mu_t),
         }
     }
 
     /// Switches to the two-layer all-y+ near-wall treatment.
     pub fn use_two_layer(&mut self, mesh: &FvMesh) {
-        let faces: Vec<usize> = self.walls.iter().map(|w| w.face).collect();
+        let faces = self.base.wall_faces();
         self.near_wall = NearWall::TwoLayer(
             TwoLayer::new(&self.wall),
             mesh.nearest_face_distance(&faces),
@@ -229,7 +186,10 @@ impl KEpsilon {
 
     /// `mu_t` of cell `i` from its k and epsilon (blended with Wolfshtein's near a wall), Pa s.
     fn cell_mu_t(&self, i: usize, rho: f64, mu: f64) -> f64 {
-        let (k, e) = (self.k.internal[i], self.epsilon.internal[i]);
+        let (k, e) = (
+            self.base.fields[K].internal[i],
+            self.base.fields[EPSILON].internal[i],
+        );
         let outer = eddy_viscosity(rho, mu, self.constants.c_mu, k, e);
         match &self.near_wall {
             NearWall::LogLaw => outer,
@@ -240,43 +200,16 @@ impl KEpsilon {
         }
     }
 
-    /// Turbulent viscosity on every face, Pa s: interpolated inside, `rho C_mu k^2 / eps` of the
-    /// boundary values on boundary faces (at a fixed-value inlet that is the incoming stream's,
-    /// not the first cell's, as OpenFOAM's `calculated` nut), `mu_w - mu` on wall-function faces.
-    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
-        let rho = fluid.density_kg_m3;
-        let internal = mesh
-            .internal_faces()
-            .map(|(f, o, n)| mesh.interpolate(f, self.mu_t[o], self.mu_t[n]));
-        let boundary = self.k.boundary.iter().zip(&self.epsilon.boundary);
-        let (mu, c_mu) = (fluid.viscosity_pa_s, self.constants.c_mu);
-        let boundary =
-            boundary.map(|(&k, &e)| eddy_viscosity(rho, mu, c_mu, k, e.max(self.floors[1])));
-        let mut face: Vec<f64> = internal.chain(boundary).collect();
-        for (w, v) in self.walls.iter().zip(&self.wall_values) {
-            face[w.face] = v.mu_wall - fluid.viscosity_pa_s;
-        }
-        face
-    }
-
     fn update_wall_functions(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2]) {
-        let g = &mesh.mesh;
-        let ni = mesh.n_internal();
         let y_lam = self.wall.y_star_laminar();
-        self.wall_values = self
+        self.base.wall_values = self
+            .base
             .walls
             .iter()
             .map(|w| {
-                let b = w.face - ni;
-                let n = g.face_normal[w.face];
-                let du = [
-                    u[Z].internal[w.cell] - u[Z].boundary[b],
-                    u[R].internal[w.cell] - u[R].boundary[b],
-                ];
-                let dn = du[Z] * n[Z] + du[R] * n[R];
-                let du_t = (du[Z] - dn * n[Z]).hypot(du[R] - dn * n[R]);
+                let du_t = tangential(mesh, w.face, wall_slip(mesh, u, w));
                 let (k, rho, mu) = (
-                    self.k.internal[w.cell],
+                    self.base.fields[K].internal[w.cell],
                     fluid.density_kg_m3,
                     fluid.viscosity_pa_s,
                 );
@@ -299,24 +232,36 @@ impl TurbulenceModel for KEpsilon {
         }
     }
 
-    fn equations(&self) -> [&'static str; 2] {
+    fn equations(&self) -> &'static [&'static str] {
         ENTRY.equations
     }
 
-    fn fields(&self) -> [&Field; 2] {
-        [&self.k, &self.epsilon]
+    fn velocity_exponents(&self) -> &'static [i32] {
+        &[2, 3]
     }
 
-    fn velocity_exponents(&self) -> [i32; 2] {
-        [2, 3]
+    fn base(&self) -> &EddyViscosity {
+        &self.base
     }
 
-    fn fields_mut(&mut self) -> [&mut Field; 2] {
-        [&mut self.k, &mut self.epsilon]
+    fn base_mut(&mut self) -> &mut EddyViscosity {
+        &mut self.base
     }
 
-    fn mu_t(&self) -> &[f64] {
-        &self.mu_t
+    /// Turbulent viscosity on every face, Pa s: interpolated inside, `rho C_mu k^2 / eps` of the
+    /// boundary values on boundary faces (at a fixed-value inlet that is the incoming stream's,
+    /// not the first cell's, as OpenFOAM's `calculated` nut), `mu_w - mu` on wall-function faces.
+    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
+        let (rho, mu, c_mu) = (
+            fluid.density_kg_m3,
+            fluid.viscosity_pa_s,
+            self.constants.c_mu,
+        );
+        let [k, e] = [K, EPSILON].map(|f| &self.base.fields[f].boundary);
+        let floor = self.base.floors[EPSILON];
+        self.base.face_mu_t(mesh, fluid, |b, _| {
+            eddy_viscosity(rho, mu, c_mu, k[b], e[b].max(floor))
+        })
     }
 
     /// Starts k and epsilon from the velocity field `u` with the inlet's intensity `i` and length
@@ -334,33 +279,25 @@ impl TurbulenceModel for KEpsilon {
         for c in 0..mesh.n_cells() {
             let speed = u[Z].internal[c].hypot(u[R].internal[c]);
             let [k, e] = super::inlet_turbulence(speed, i, l, c_mu);
-            if k > self.k.internal[c] {
-                self.k.internal[c] = k;
-                self.epsilon.internal[c] = e;
+            if k > self.base.fields[K].internal[c] {
+                self.base.fields[K].internal[c] = k;
+                self.base.fields[EPSILON].internal[c] = e;
             }
-            self.mu_t[c] = eddy_viscosity(
+            self.base.mu_t[c] = eddy_viscosity(
                 fluid.density_kg_m3,
                 fluid.viscosity_pa_s,
                 c_mu,
-                self.k.internal[c],
-                self.epsilon.internal[c],
+                self.base.fields[K].internal[c],
+                self.base.fields[EPSILON].internal[c],
             );
         }
-        self.k.update_boundary(mesh);
-        self.epsilon.update_boundary(mesh);
-    }
-
-    /// Effective viscosity `mu + mu_t` per cell and per face (walls: the wall-function `mu_w`), Pa s.
-    fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
-        let mu = fluid.viscosity_pa_s;
-        let cell: Vec<f64> = self.mu_t.iter().map(|t| mu + t).collect();
-        let face = self.face_mu_t(mesh, fluid).iter().map(|t| mu + t).collect();
-        (cell, face)
+        self.base.fields[K].update_boundary(mesh);
+        self.base.fields[EPSILON].update_boundary(mesh);
     }
 
     /// Solves the epsilon and k equations once for the current flow; returns their normalised
     /// residuals `[k, epsilon]` and updates `mu_t`.
-    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<[f64; 2], SolverError> {
+    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<Vec<f64>, SolverError> {
         let TurbulenceInputs {
             mesh,
             fluid,
@@ -378,11 +315,12 @@ impl TurbulenceModel for KEpsilon {
         let c = self.constants;
         let n = g.n_cells();
         let mut production: Vec<f64> = strain(mesh, u, gu)
-            .zip(&self.mu_t)
+            .zip(&self.base.mu_t)
             .map(|((s2, _), mu_t)| mu_t * s2)
             .collect();
         self.update_wall_functions(mesh, fluid, u);
-        let wall_cells = super::wall_functions::wall_cells(mesh, &self.walls, &self.wall_values);
+        let wall_cells =
+            super::wall_functions::wall_cells(mesh, &self.base.walls, &self.base.wall_values);
         for &(cell, gw, _) in &wall_cells {
             production[cell] = gw;
         }
@@ -391,9 +329,19 @@ impl TurbulenceModel for KEpsilon {
         let face_visc =
             |sigma: f64| -> Vec<f64> { mu_t_face.iter().map(|t| mu + t / sigma).collect() };
         // Dissipation.
-        let m = &mut self.matrix;
-        transport(mesh, phi, &self.epsilon, &face_visc(c.sigma_eps), scheme, m);
-        let (k, e) = (&self.k.internal, &self.epsilon.internal);
+        let m = &mut self.base.matrix;
+        transport(
+            mesh,
+            phi,
+            &self.base.fields[EPSILON],
+            &face_visc(c.sigma_eps),
+            scheme,
+            m,
+        );
+        let (k, e) = (
+            &self.base.fields[K].internal,
+            &self.base.fields[EPSILON].internal,
+        );
         explicit_source(
             &mut m.source,
             (0..n).map(|i| c.c1 * production[i] * e[i] / k[i] * g.cell_volume[i]),
@@ -403,7 +351,7 @@ impl TurbulenceModel for KEpsilon {
             (0..n).map(|i| c.c2 * rho * e[i] / k[i] * g.cell_volume[i]),
         );
         if let Some(t) = time {
-            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[1]);
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[EPSILON]);
         }
         m.relax(relax, e);
         // The two-layer treatment: near a wall the epsilon equation is blended with Wolfshtein's
@@ -422,11 +370,27 @@ impl TurbulenceModel for KEpsilon {
             m,
             wall_cells.iter().map(|&(cell, _, eps)| (cell, eps)),
         );
-        let res_e = solve_bounded(mesh, &mut self.solver, m, &mut self.epsilon, self.floors[1]);
+        let res_e = solve_bounded(
+            mesh,
+            &mut self.base.solver,
+            m,
+            &mut self.base.fields[EPSILON],
+            self.base.floors[EPSILON],
+        );
         // Turbulence kinetic energy.
-        let m = &mut self.matrix;
-        transport(mesh, phi, &self.k, &face_visc(c.sigma_k), scheme, m);
-        let (k, e) = (&self.k.internal, &self.epsilon.internal);
+        let m = &mut self.base.matrix;
+        transport(
+            mesh,
+            phi,
+            &self.base.fields[K],
+            &face_visc(c.sigma_k),
+            scheme,
+            m,
+        );
+        let (k, e) = (
+            &self.base.fields[K].internal,
+            &self.base.fields[EPSILON].internal,
+        );
         explicit_source(
             &mut m.source,
             (0..n).map(|i| production[i] * g.cell_volume[i]),
@@ -436,29 +400,26 @@ impl TurbulenceModel for KEpsilon {
             (0..n).map(|i| rho * e[i] / k[i] * g.cell_volume[i]),
         );
         if let Some(t) = time {
-            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[0]);
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[K]);
         }
         m.relax(relax, k);
-        let res_k = solve_bounded(mesh, &mut self.solver, m, &mut self.k, self.floors[0]);
+        let res_k = solve_bounded(
+            mesh,
+            &mut self.base.solver,
+            m,
+            &mut self.base.fields[K],
+            self.base.floors[K],
+        );
         check_finite(
             iteration,
-            [("k", res_k, &self.k), ("epsilon", res_e, &self.epsilon)],
+            [
+                ("k", res_k, &self.base.fields[K]),
+                ("epsilon", res_e, &self.base.fields[EPSILON]),
+            ],
         )?;
         for i in 0..n {
-            self.mu_t[i] = self.cell_mu_t(i, rho, mu);
+            self.base.mu_t[i] = self.cell_mu_t(i, rho, mu);
         }
-        Ok([res_k, res_e])
-    }
-
-    fn walls(&self) -> (&[WallFace], &[WallValues]) {
-        (&self.walls, &self.wall_values)
-    }
-
-    fn state_mut(&mut self) -> ([&mut Field; 2], &mut Vec<f64>, &mut Vec<WallValues>) {
-        (
-            [&mut self.k, &mut self.epsilon],
-            &mut self.mu_t,
-            &mut self.wall_values,
-        )
+        Ok(vec![res_k, res_e])
     }
 }

@@ -16,17 +16,16 @@
 //! sqrt(k) / (kappa y)`, and the wall viscosity follows Spalding's law
 //! (`nutUSpaldingWallFunction`): a first cell anywhere from the viscous sublayer to the log layer.
 
+use super::eddy_viscosity::{wall_slip, EddyViscosity};
 use super::equation::{check_finite, fix_values, solve_bounded, strain, transport};
 use super::k_epsilon::MAX_VISCOSITY_RATIO;
-use super::wall_functions::{WallFace, WallFunction, WallValues};
+use super::wall_functions::{WallFunction, WallValues};
 use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
 use crate::boundary::BoundarySet;
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
 use crate::gradient::green_gauss;
-use crate::linear::BiCgStab;
-use crate::matrix::FvMatrix;
 use crate::pressure::net_outflow;
 use crate::settings::Fluid;
 use crate::terms::ddt::ddt;
@@ -76,8 +75,8 @@ fn blend(f1: f64, p: [f64; 2]) -> f64 {
 /// The registry's k-omega SST.
 pub const ENTRY: ModelEntry = ModelEntry {
     name: "k-omega-sst",
-    equations: ["k", "omega"],
-    inlet: inlet_values,
+    equations: &["k", "omega"],
+    inlet: |u, i, l| inlet_values(u, i, l).to_vec(),
     // omega and nut are blended between the sublayer and the log layer; between them (the buffer
     // layer) the pipe friction moved by up to 12 % (BENCHMARKS.md section 7), so the first cell
     // belongs in the sublayer (y+ <= 2, Menter 1994 asks for about 1) or in the log layer.
@@ -104,6 +103,11 @@ pub fn inlet_values(u_m_s: f64, i: f64, l_m: f64) -> [f64; 2] {
     [k, k.sqrt() / (c_mu.powf(0.25) * l_m)]
 }
 
+/// Index of k among the model's fields.
+const K: usize = 0;
+/// Index of omega among the model's fields.
+const OMEGA: usize = 1;
+
 /// State and workspace of the k-omega SST model on one mesh.
 #[derive(Debug)]
 pub struct KOmegaSst {
@@ -111,26 +115,14 @@ pub struct KOmegaSst {
     pub constants: SstConstants,
     /// Wall-law constants (kappa, E, C_mu = beta*).
     pub wall: WallFunction,
-    /// Turbulence kinetic energy, m^2/s^2.
-    pub k: Field,
-    /// Specific dissipation rate, 1/s.
-    pub omega: Field,
-    /// Eddy viscosity per cell, Pa s.
-    pub mu_t: Vec<f64>,
-    /// All wall faces (stationary and moving).
-    pub walls: Vec<WallFace>,
-    /// Wall values per entry of `walls`, from the last correction.
-    pub wall_values: Vec<WallValues>,
+    /// The fields k (m^2/s^2) and omega (1/s), mu_t, the walls and the solver.
+    pub base: EddyViscosity,
     /// Distance of each cell centre from the nearest wall, m.
     pub wall_distance: Vec<f64>,
     /// `F2` per cell from the last update of `mu_t`.
     f2: Vec<f64>,
     /// `sqrt(S2)` per cell from the last correction, 1/s.
     strain: Vec<f64>,
-    /// Lower bounds on k and omega: ten decades below the initial values.
-    floors: [f64; 2],
-    solver: BiCgStab,
-    matrix: FvMatrix,
 }
 
 impl KOmegaSst {
@@ -140,51 +132,23 @@ impl KOmegaSst {
         mesh: &FvMesh,
         boundaries: &BoundarySet,
         fluid: &Fluid,
-        initial: [f64; 2],
+        initial: &[f64],
     ) -> KOmegaSst {
         let constants = SstConstants::DEFAULT;
-        let field = |i: usize| {
-            Field::new(
-                mesh,
-                initial[i],
-                boundaries.face_conditions(mesh, |c, _| c.turbulence()[i]),
-            )
-        };
-        let g = &mesh.mesh;
-        let ni = mesh.n_internal();
-        let mut walls = Vec::new();
-        for (patch, cond) in g.patches.iter().zip(&boundaries.patches) {
-            if cond.wall_velocity().is_some() {
-                for f in patch.faces() {
-                    walls.push(WallFace {
-                        face: f,
-                        cell: g.owner[f],
-                        y_m: mesh.wall_distance[f - ni],
-                    });
-                }
-            }
-        }
-        let wall_faces: Vec<usize> = walls.iter().map(|w| w.face).collect();
-        let n = g.n_cells();
         let rho = fluid.density_kg_m3;
-        let mu_t = vec![limited(rho * initial[0] / initial[1], fluid); n];
+        let mu_t = limited(rho * initial[K] / initial[OMEGA], fluid);
+        let base = EddyViscosity::new(mesh, boundaries, initial, mu_t);
+        let n = mesh.n_cells();
         KOmegaSst {
             constants,
             wall: WallFunction {
                 c_mu: constants.beta_star,
                 ..WallFunction::default()
             },
-            k: field(0),
-            omega: field(1),
-            mu_t,
-            walls,
-            wall_values: Vec::new(),
-            wall_distance: mesh.nearest_face_distance(&wall_faces),
+            wall_distance: mesh.nearest_face_distance(&base.wall_faces()),
+            base,
             f2: vec![0.0; n],
             strain: vec![0.0; n],
-            floors: [1e-10 * initial[0], 1e-10 * initial[1]],
-            solver: BiCgStab::new(mesh),
-            matrix: FvMatrix::zeros(mesh),
         }
     }
 
@@ -194,8 +158,8 @@ impl KOmegaSst {
         (0..cd.len())
             .map(|i| {
                 let (k, w, y) = (
-                    self.k.internal[i],
-                    self.omega.internal[i],
+                    self.base.fields[K].internal[i],
+                    self.base.fields[OMEGA].internal[i],
                     self.wall_distance[i],
                 );
                 let cd_plus = cd[i].max(1e-10);
@@ -210,11 +174,11 @@ impl KOmegaSst {
     /// `F2` per cell.
     fn f2(&self, nu: f64) -> Vec<f64> {
         let c = &self.constants;
-        (0..self.k.internal.len())
+        (0..self.base.fields[K].internal.len())
             .map(|i| {
                 let (k, w, y) = (
-                    self.k.internal[i],
-                    self.omega.internal[i],
+                    self.base.fields[K].internal[i],
+                    self.base.fields[OMEGA].internal[i],
                     self.wall_distance[i],
                 );
                 let arg = ((2.0 / c.beta_star) * k.sqrt() / (w * y))
@@ -229,51 +193,30 @@ impl KOmegaSst {
     fn update_mu_t(&mut self, fluid: &Fluid) {
         let c = self.constants;
         self.f2 = self.f2(fluid.nu());
-        for i in 0..self.mu_t.len() {
-            let (k, w) = (self.k.internal[i], self.omega.internal[i]);
-            let nu_t = c.a1 * k / (c.a1 * w).max(c.b1 * self.f2[i] * self.strain[i]);
-            self.mu_t[i] = limited(fluid.density_kg_m3 * nu_t, fluid);
-        }
-    }
-
-    /// Eddy viscosity on every face, Pa s: interpolated inside; on boundary faces that of the
-    /// boundary values of k and omega with the owner cell's limiter; `mu_w - mu` on walls.
-    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
-        let c = &self.constants;
-        let rho = fluid.density_kg_m3;
-        let internal = mesh
-            .internal_faces()
-            .map(|(f, o, n)| mesh.interpolate(f, self.mu_t[o], self.mu_t[n]));
-        let boundary = mesh.boundary_faces().map(|(b, o)| {
+        for i in 0..self.base.mu_t.len() {
             let (k, w) = (
-                self.k.boundary[b],
-                self.omega.boundary[b].max(self.floors[1]),
+                self.base.fields[K].internal[i],
+                self.base.fields[OMEGA].internal[i],
             );
-            let nu_t = c.a1 * k / (c.a1 * w).max(c.b1 * self.f2[o] * self.strain[o]);
-            limited(rho * nu_t, fluid)
-        });
-        let mut face: Vec<f64> = internal.chain(boundary).collect();
-        for (w, v) in self.walls.iter().zip(&self.wall_values) {
-            face[w.face] = v.mu_wall - fluid.viscosity_pa_s;
+            let nu_t = c.a1 * k / (c.a1 * w).max(c.b1 * self.f2[i] * self.strain[i]);
+            self.base.mu_t[i] = limited(fluid.density_kg_m3 * nu_t, fluid);
         }
-        face
     }
 
     /// Spalding's wall viscosity, the blended omega and the production of each wall face.
     fn update_wall_values(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2]) {
-        let ni = mesh.n_internal();
         let (rho, nu) = (fluid.density_kg_m3, fluid.nu());
         let w = self.wall;
         let c_mu_4 = w.c_mu.powf(0.25);
         let beta_1 = self.constants.beta[0];
-        self.wall_values = self
+        self.base.wall_values = self
+            .base
             .walls
             .iter()
             .map(|face| {
-                let b = face.face - ni;
                 // |u_P - u_w| over the normal distance: OpenFOAM's mag(snGrad(U)).
-                let du = (u[Z].internal[face.cell] - u[Z].boundary[b])
-                    .hypot(u[R].internal[face.cell] - u[R].boundary[b]);
+                let [du_z, du_r] = wall_slip(mesh, u, face);
+                let du = du_z.hypot(du_r);
                 let y = face.y_m;
                 let u_tau = w.spalding_u_tau(du, y, nu);
                 let nu_w = if du > 0.0 {
@@ -281,7 +224,7 @@ impl KOmegaSst {
                 } else {
                     nu
                 };
-                let k = self.k.internal[face.cell].max(0.0);
+                let k = self.base.fields[K].internal[face.cell].max(0.0);
                 let omega_vis = 6.0 * nu / (beta_1 * y * y);
                 let omega_log = k.sqrt() / (c_mu_4 * w.kappa * y);
                 WallValues {
@@ -305,31 +248,34 @@ impl TurbulenceModel for KOmegaSst {
         ENTRY.name
     }
 
-    fn equations(&self) -> [&'static str; 2] {
+    fn equations(&self) -> &'static [&'static str] {
         ENTRY.equations
     }
 
-    fn fields(&self) -> [&Field; 2] {
-        [&self.k, &self.omega]
+    fn velocity_exponents(&self) -> &'static [i32] {
+        &[2, 1]
     }
 
-    fn velocity_exponents(&self) -> [i32; 2] {
-        [2, 1]
+    fn base(&self) -> &EddyViscosity {
+        &self.base
     }
 
-    fn fields_mut(&mut self) -> [&mut Field; 2] {
-        [&mut self.k, &mut self.omega]
+    fn base_mut(&mut self) -> &mut EddyViscosity {
+        &mut self.base
     }
 
-    fn mu_t(&self) -> &[f64] {
-        &self.mu_t
-    }
-
-    fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
-        let mu = fluid.viscosity_pa_s;
-        let cell = self.mu_t.iter().map(|t| mu + t).collect();
-        let face = self.face_mu_t(mesh, fluid).iter().map(|t| mu + t).collect();
-        (cell, face)
+    /// Eddy viscosity on every face, Pa s: interpolated inside; on boundary faces that of the
+    /// boundary values of k and omega with the owner cell's limiter; `mu_w - mu` on walls.
+    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
+        let c = &self.constants;
+        let rho = fluid.density_kg_m3;
+        let [k, w] = [K, OMEGA].map(|f| &self.base.fields[f].boundary);
+        let floor = self.base.floors[OMEGA];
+        self.base.face_mu_t(mesh, fluid, |b, o| {
+            let (k, w) = (k[b], w[b].max(floor));
+            let nu_t = c.a1 * k / (c.a1 * w).max(c.b1 * self.f2[o] * self.strain[o]);
+            limited(rho * nu_t, fluid)
+        })
     }
 
     /// `k = 3/2 (i |u|)^2`, `omega = sqrt(k) / (C_mu^1/4 l)` per cell where that k exceeds the
@@ -345,20 +291,23 @@ impl TurbulenceModel for KOmegaSst {
         for c in 0..mesh.n_cells() {
             let speed = u[Z].internal[c].hypot(u[R].internal[c]);
             let [k, w] = inlet_values(speed, i, l);
-            if k > self.k.internal[c] {
-                self.k.internal[c] = k;
-                self.omega.internal[c] = w;
+            if k > self.base.fields[K].internal[c] {
+                self.base.fields[K].internal[c] = k;
+                self.base.fields[OMEGA].internal[c] = w;
             }
-            let (k, w) = (self.k.internal[c], self.omega.internal[c]);
-            self.mu_t[c] = limited(fluid.density_kg_m3 * k / w, fluid);
+            let (k, w) = (
+                self.base.fields[K].internal[c],
+                self.base.fields[OMEGA].internal[c],
+            );
+            self.base.mu_t[c] = limited(fluid.density_kg_m3 * k / w, fluid);
         }
-        self.k.update_boundary(mesh);
-        self.omega.update_boundary(mesh);
+        self.base.fields[K].update_boundary(mesh);
+        self.base.fields[OMEGA].update_boundary(mesh);
     }
 
     /// Solves the omega and k equations once (OpenFOAM's order: omega first, with the wall
     /// cells fixed; k with the new omega); returns their residuals `[k, omega]`.
-    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<[f64; 2], SolverError> {
+    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<Vec<f64>, SolverError> {
         let TurbulenceInputs {
             mesh,
             fluid,
@@ -386,22 +335,23 @@ impl TurbulenceModel for KOmegaSst {
             self.strain[i] = s2.sqrt();
             g_by_nu0[i] = s2 - 2.0 / 3.0 * trace * trace;
         }
-        let mut production: Vec<f64> = (0..n).map(|i| self.mu_t[i] * g_by_nu0[i]).collect();
+        let mut production: Vec<f64> = (0..n).map(|i| self.base.mu_t[i] * g_by_nu0[i]).collect();
         // The wall: omega and G in the wall cells.
         self.update_wall_values(mesh, fluid, u);
-        let wall_cells = super::wall_functions::wall_cells(mesh, &self.walls, &self.wall_values);
+        let wall_cells =
+            super::wall_functions::wall_cells(mesh, &self.base.walls, &self.base.wall_values);
         for &(cell, gw, w) in &wall_cells {
             production[cell] = gw;
-            self.omega.internal[cell] = w;
+            self.base.fields[OMEGA].internal[cell] = w;
         }
-        self.omega.update_boundary(mesh);
+        self.base.fields[OMEGA].update_boundary(mesh);
         // Blending and cross-diffusion with the current k and omega.
-        let grad_k = green_gauss(mesh, &self.k);
-        let grad_w = green_gauss(mesh, &self.omega);
+        let grad_k = green_gauss(mesh, &self.base.fields[K]);
+        let grad_w = green_gauss(mesh, &self.base.fields[OMEGA]);
         let cd: Vec<f64> = (0..n)
             .map(|i| {
                 let dot = grad_k[i][Z] * grad_w[i][Z] + grad_k[i][R] * grad_w[i][R];
-                2.0 * c.alpha_omega[1] * dot / self.omega.internal[i]
+                2.0 * c.alpha_omega[1] * dot / self.base.fields[OMEGA].internal[i]
             })
             .collect();
         let f1 = self.f1(nu, &cd);
@@ -420,16 +370,16 @@ impl TurbulenceModel for KOmegaSst {
                 .collect()
         };
         // Specific dissipation.
-        let m = &mut self.matrix;
+        let m = &mut self.base.matrix;
         transport(
             mesh,
             phi,
-            &self.omega,
+            &self.base.fields[OMEGA],
             &diffusivity(c.alpha_omega),
             scheme,
             m,
         );
-        let w = &self.omega.internal;
+        let w = &self.base.fields[OMEGA].internal;
         let limit = |i: usize| {
             (c.c1 / c.a1)
                 * c.beta_star
@@ -459,15 +409,31 @@ impl TurbulenceModel for KOmegaSst {
             }),
         );
         if let Some(t) = time {
-            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[1]);
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[OMEGA]);
         }
         m.relax(relax, w);
         fix_values(mesh, m, wall_cells.iter().map(|&(cell, _, w)| (cell, w)));
-        let res_w = solve_bounded(mesh, &mut self.solver, m, &mut self.omega, self.floors[1]);
+        let res_w = solve_bounded(
+            mesh,
+            &mut self.base.solver,
+            m,
+            &mut self.base.fields[OMEGA],
+            self.base.floors[OMEGA],
+        );
         // Turbulence kinetic energy, with the new omega.
-        let m = &mut self.matrix;
-        transport(mesh, phi, &self.k, &diffusivity(c.alpha_k), scheme, m);
-        let (k, w) = (&self.k.internal, &self.omega.internal);
+        let m = &mut self.base.matrix;
+        transport(
+            mesh,
+            phi,
+            &self.base.fields[K],
+            &diffusivity(c.alpha_k),
+            scheme,
+            m,
+        );
+        let (k, w) = (
+            &self.base.fields[K].internal,
+            &self.base.fields[OMEGA].internal,
+        );
         explicit_source(
             &mut m.source,
             (0..n).map(|i| {
@@ -485,27 +451,24 @@ impl TurbulenceModel for KOmegaSst {
             }),
         );
         if let Some(t) = time {
-            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[0]);
+            ddt(&mut m.diag, &mut m.source, t.rate, t.scheme, t.old[K]);
         }
         m.relax(relax, k);
-        let res_k = solve_bounded(mesh, &mut self.solver, m, &mut self.k, self.floors[0]);
+        let res_k = solve_bounded(
+            mesh,
+            &mut self.base.solver,
+            m,
+            &mut self.base.fields[K],
+            self.base.floors[K],
+        );
         check_finite(
             iteration,
-            [("k", res_k, &self.k), ("omega", res_w, &self.omega)],
+            [
+                ("k", res_k, &self.base.fields[K]),
+                ("omega", res_w, &self.base.fields[OMEGA]),
+            ],
         )?;
         self.update_mu_t(fluid);
-        Ok([res_k, res_w])
-    }
-
-    fn walls(&self) -> (&[WallFace], &[WallValues]) {
-        (&self.walls, &self.wall_values)
-    }
-
-    fn state_mut(&mut self) -> ([&mut Field; 2], &mut Vec<f64>, &mut Vec<WallValues>) {
-        (
-            [&mut self.k, &mut self.omega],
-            &mut self.mu_t,
-            &mut self.wall_values,
-        )
+        Ok(vec![res_k, res_w])
     }
 }

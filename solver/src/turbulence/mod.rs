@@ -1,14 +1,19 @@
 //! Turbulence closures behind one trait. Laminar flow is the trivial closure (no model:
-//! `mu_eff = mu`); a RANS model is a [`TurbulenceModel`]: its two transported fields, their
-//! equations and residuals, its eddy viscosity, its wall treatment and the values of an incoming
-//! stream. A model is one file plus a line in [`MODELS`], selected by its name.
+//! `mu_eff = mu`); a RANS model is a [`TurbulenceModel`]: its transported fields (as many as it
+//! has), their equations and residuals, its eddy viscosity, its wall treatment and the values of
+//! an incoming stream. What the models share (the fields, mu_t, the wall faces and values, the
+//! solver; S^2 with the hoop term; the wall slip velocity) is in [`EddyViscosity`] and the
+//! `equation` helpers, so a model is one file of its own equations and constants plus a line in
+//! [`MODELS`], selected by its name.
 
+pub mod eddy_viscosity;
 mod equation;
 pub mod k_epsilon;
 pub mod k_omega_sst;
 pub mod two_layer;
 pub mod wall_functions;
 
+pub use eddy_viscosity::EddyViscosity;
 pub use k_epsilon::{KEpsilon, KEpsilonConstants};
 pub use k_omega_sst::{KOmegaSst, SstConstants};
 pub use wall_functions::{WallFace, WallFunction, WallValues};
@@ -52,23 +57,24 @@ pub struct TurbulenceTime<'a> {
     /// Backward-difference formula.
     pub scheme: TimeScheme,
     /// Per transported field (in equation order), its cell values at levels n and n-1.
-    pub old: [[&'a [f64]; 2]; 2],
+    pub old: &'a [[&'a [f64]; 2]],
 }
 
 /// A model's solved state (what a solve that goes back to an earlier iteration restores).
 #[derive(Debug, Clone)]
 pub struct TurbulenceState {
-    fields: [Field; 2],
-    mu_t: Vec<f64>,
-    wall_values: Vec<WallValues>,
+    pub(crate) fields: Vec<Field>,
+    pub(crate) mu_t: Vec<f64>,
+    pub(crate) wall_values: Vec<WallValues>,
 }
 
 impl TurbulenceState {
     /// This state carried to a bulk speed `ratio` times its own: the fields by `exponents`
     /// (see [`TurbulenceModel::velocity_exponents`]), `mu_t ~ k^2 / epsilon ~ k / omega` and
     /// `y*` by the ratio, the wall production by its cube; the wall viscosity, which the first
-    /// correction recomputes, stays.
-    pub fn scaled(&self, exponents: [i32; 2], ratio: f64) -> TurbulenceState {
+    /// correction recomputes, stays. The wall value a model fixes in the wall cells belongs to
+    /// its last field.
+    pub fn scaled(&self, exponents: &[i32], ratio: f64) -> TurbulenceState {
         let scale = |f: &Field, e: i32| {
             let s = ratio.powi(e);
             Field {
@@ -77,11 +83,14 @@ impl TurbulenceState {
                 conditions: f.conditions.clone(),
             }
         };
+        let fixed = exponents.last().copied().unwrap_or(0);
         TurbulenceState {
-            fields: [
-                scale(&self.fields[0], exponents[0]),
-                scale(&self.fields[1], exponents[1]),
-            ],
+            fields: self
+                .fields
+                .iter()
+                .zip(exponents)
+                .map(|(f, &e)| scale(f, e))
+                .collect(),
             mu_t: self.mu_t.iter().map(|v| v * ratio).collect(),
             wall_values: self
                 .wall_values
@@ -90,14 +99,12 @@ impl TurbulenceState {
                     y_star: w.y_star * ratio,
                     mu_wall: w.mu_wall,
                     production: w.production * ratio.powi(3),
-                    fixed: w.fixed * ratio.powi(exponents[1]),
+                    fixed: w.fixed * ratio.powi(fixed),
                 })
                 .collect(),
         }
     }
-}
 
-impl TurbulenceState {
     /// This state carried onto another mesh of the same outline and to a bulk speed `ratio`
     /// times its own: new cell `i` takes the (scaled, as [`TurbulenceState::scaled`]) values of
     /// old cell `source[i]`; `target` is the new mesh's model state, whose field conditions and
@@ -106,77 +113,89 @@ impl TurbulenceState {
         &self,
         source: &[usize],
         mesh: &FvMesh,
-        exponents: [i32; 2],
+        exponents: &[i32],
         ratio: f64,
         target: &TurbulenceState,
     ) -> TurbulenceState {
         let scaled = self.scaled(exponents, ratio);
-        let field = |k: usize| {
-            let mut f = target.fields[k].clone();
-            f.internal = source
-                .iter()
-                .map(|&i| scaled.fields[k].internal[i])
-                .collect();
-            f.update_boundary(mesh);
-            f
-        };
+        let fields = target
+            .fields
+            .iter()
+            .zip(&scaled.fields)
+            .map(|(t, s)| {
+                let mut f = t.clone();
+                f.internal = source.iter().map(|&i| s.internal[i]).collect();
+                f.update_boundary(mesh);
+                f
+            })
+            .collect();
         TurbulenceState {
-            fields: [field(0), field(1)],
+            fields,
             mu_t: source.iter().map(|&i| scaled.mu_t[i]).collect(),
             wall_values: target.wall_values.clone(),
         }
     }
 }
 
-/// A RANS turbulence model with two transported fields, the first of them k.
+/// A RANS eddy-viscosity model: its transported fields (the first of them k), their equations
+/// and residuals, its eddy viscosity and wall treatment. The state every model holds lives in
+/// its [`EddyViscosity`]; a model implements only what is its own.
 pub trait TurbulenceModel: std::fmt::Debug + Send + Sync {
     /// The name a case file selects it by.
     fn name(&self) -> &'static str;
     /// The transported fields' names, in equation (and residual) order.
-    fn equations(&self) -> [&'static str; 2];
-    /// The transported fields, in equation order.
-    fn fields(&self) -> [&Field; 2];
+    fn equations(&self) -> &'static [&'static str];
     /// The power of the bulk speed each field scales with at a fixed geometry and Reynolds-number
     /// independent turbulence (k ~ U^2; epsilon ~ U^3, omega ~ U): how a state solved at one
     /// speed is carried to another as a starting guess.
-    fn velocity_exponents(&self) -> [i32; 2];
-    /// The transported fields, for conditions set from outside (an outlet's backflow).
-    fn fields_mut(&mut self) -> [&mut Field; 2];
-    /// Turbulence kinetic energy, m^2/s^2.
-    fn k(&self) -> &Field {
-        self.fields()[0]
-    }
-    /// Eddy viscosity per cell, Pa s.
-    fn mu_t(&self) -> &[f64];
-    /// Effective viscosity `mu + mu_t` per cell and per face (wall faces: the wall treatment's
-    /// `mu_w`), Pa s.
-    fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>);
+    fn velocity_exponents(&self) -> &'static [i32];
+    /// The shared state.
+    fn base(&self) -> &EddyViscosity;
+    /// The shared state, to write.
+    fn base_mut(&mut self) -> &mut EddyViscosity;
+    /// Eddy viscosity on every face (see [`EddyViscosity::face_mu_t`]), Pa s.
+    fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64>;
     /// Starts the fields from the velocity `u` with intensity `i` and length scale `l` (m), never
     /// below the uniform start.
     fn start_from_velocity(&mut self, mesh: &FvMesh, fluid: &Fluid, u: &[Field; 2], i: f64, l: f64);
-    /// Solves both equations once for the current flow; returns their normalised residuals in
+    /// Solves every equation once for the current flow; returns their normalised residuals in
     /// equation order and updates `mu_t`.
-    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<[f64; 2], SolverError>;
+    fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<Vec<f64>, SolverError>;
+
+    /// The transported fields, in equation order.
+    fn fields(&self) -> Vec<&Field> {
+        self.base().fields.iter().collect()
+    }
+    /// The transported fields, for conditions set from outside (an outlet's backflow).
+    fn fields_mut(&mut self) -> Vec<&mut Field> {
+        self.base_mut().fields.iter_mut().collect()
+    }
+    /// Turbulence kinetic energy, m^2/s^2.
+    fn k(&self) -> &Field {
+        &self.base().fields[0]
+    }
+    /// Eddy viscosity per cell, Pa s.
+    fn mu_t(&self) -> &[f64] {
+        &self.base().mu_t
+    }
+    /// Effective viscosity `mu + mu_t` per cell and per face (wall faces: the wall treatment's
+    /// `mu_w`), Pa s.
+    fn effective_viscosity(&self, mesh: &FvMesh, fluid: &Fluid) -> (Vec<f64>, Vec<f64>) {
+        self.base()
+            .effective_viscosity(fluid, &self.face_mu_t(mesh, fluid))
+    }
     /// The wall faces and the wall treatment's values of each, from the last correction.
-    fn walls(&self) -> (&[WallFace], &[WallValues]);
-    /// What [`TurbulenceModel::restore`] writes: the fields, `mu_t` and the wall values.
-    fn state_mut(&mut self) -> ([&mut Field; 2], &mut Vec<f64>, &mut Vec<WallValues>);
+    fn walls(&self) -> (&[WallFace], &[WallValues]) {
+        let b = self.base();
+        (&b.walls, &b.wall_values)
+    }
     /// A copy of the solved state.
     fn state(&self) -> TurbulenceState {
-        let [a, b] = self.fields();
-        TurbulenceState {
-            fields: [a.clone(), b.clone()],
-            mu_t: self.mu_t().to_vec(),
-            wall_values: self.walls().1.to_vec(),
-        }
+        self.base().state()
     }
     /// Goes back to a state [`TurbulenceModel::state`] copied.
     fn restore(&mut self, state: &TurbulenceState) {
-        let ([a, b], mu_t, wall_values) = self.state_mut();
-        a.clone_from(&state.fields[0]);
-        b.clone_from(&state.fields[1]);
-        mu_t.clone_from(&state.mu_t);
-        wall_values.clone_from(&state.wall_values);
+        self.base_mut().restore(state)
     }
     /// Wall faces and the first-cell y+ of each from the last correction (the wall treatment's
     /// `y*`: `C_mu^1/4 k^1/2 y / nu` for the log law, `y u_tau / nu` with Spalding's u_tau).
@@ -195,15 +214,15 @@ pub struct ModelEntry {
     /// The name a case file selects it by.
     pub name: &'static str,
     /// Its transported fields' names.
-    pub equations: [&'static str; 2],
+    pub equations: &'static [&'static str],
     /// The fields' values in a stream of bulk speed `u` (m/s), intensity `i` (fraction) and
-    /// length scale `l` (m).
-    pub inlet: fn(u_m_s: f64, i: f64, l_m: f64) -> [f64; 2],
+    /// length scale `l` (m), in equation order.
+    pub inlet: fn(u_m_s: f64, i: f64, l_m: f64) -> Vec<f64>,
     /// First-cell y+ ranges in which its wall treatment is valid, and the y+ to mesh for.
     pub wall_yplus: WallRange,
     /// Sets the model up with uniform initial fields on a mesh; walls are the patches that
     /// report a wall velocity.
-    pub build: fn(&FvMesh, &BoundarySet, &Fluid, [f64; 2]) -> Box<dyn TurbulenceModel>,
+    pub build: fn(&FvMesh, &BoundarySet, &Fluid, &[f64]) -> Box<dyn TurbulenceModel>,
 }
 
 /// Where a model's wall treatment holds, in first-cell y+.

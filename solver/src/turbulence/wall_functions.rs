@@ -56,8 +56,8 @@ pub struct WallValues {
     pub mu_wall: f64,
     /// Production of k in the wall cell per unit volume, W/m^3 (per unit density: times rho).
     pub production: f64,
-    /// The value the model's second field is fixed to in the wall cell (k-epsilon: epsilon,
-    /// m^2/s^3; k-omega SST: omega, 1/s).
+    /// The value the model's last field (its length-scale one) is fixed to in the wall cell
+    /// (k-epsilon: epsilon, m^2/s^3; k-omega SST: omega, 1/s).
     pub fixed: f64,
 }
 
