@@ -916,6 +916,15 @@ fn validate_solver(s: &SolverSettings) -> Result<(), CaseError> {
             "must be an integer in [0, 20]",
         ));
     }
+    // Anderson accelerates a stationary map; pseudo-time steps that grow as the residuals fall
+    // are none.
+    if s.anderson_depth > 0 && s.steady_start != Some(solver::SteadyStart::Relaxed) {
+        return Err(bad(
+            "solver.anderson_depth",
+            s.anderson_depth,
+            "must be 0 unless solver.steady_start = \"relaxed\"",
+        ));
+    }
     if !(s.divergence_limit.is_finite() && s.divergence_limit > 1.0) {
         return Err(bad(
             "solver.divergence_limit",

@@ -179,6 +179,16 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
             format!("{sudden}\n[solver]\npressure_solver = \"gamg\"\n"),
             "unknown variant `gamg`",
         ),
+        (
+            "steady-start",
+            format!("{sudden}\n[solver]\nsteady_start = \"newton\"\n"),
+            "unknown variant `newton`, expected `pseudo-transient` or `relaxed`",
+        ),
+        (
+            "anderson-without-the-relaxed-start",
+            format!("{sudden}\n[solver]\nanderson_depth = 5\n"),
+            "solver.anderson_depth = 5: must be 0 unless solver.steady_start = \"relaxed\"",
+        ),
     ];
     for (tag, text, needle) in &cases {
         expect_bad_input(tag, text, needle);
@@ -247,13 +257,14 @@ fn export_openfoam_refuses_zero_iterations() {
 
 #[test]
 fn a_diverging_simplec_is_named_and_the_answer_is_not_called_converged() {
-    // Full SIMPLE steps with no relaxation and central differencing at Re_port ~ 58 000, laminar:
-    // SIMPLEC diverges at once; pseudo-transient continuation and the time loop (50 iterations and
-    // 100 steps here) find no steady or settled answer. The solve says where SIMPLEC diverged and
-    // in which equation, writes its last state and marks it not converged.
+    // Full SIMPLE steps with no relaxation (the relaxed start) and central differencing at
+    // Re_port ~ 58 000, laminar: SIMPLEC diverges at once; pseudo-transient continuation and the
+    // time loop (50 iterations and 100 steps here) find no steady or settled answer. The solve
+    // says where SIMPLEC diverged and in which equation, writes its last state and marks it not
+    // converged.
     let text = seed("seed-sudden.toml").replace("model = \"k-omega-sst\"", "model = \"laminar\"")
-        + "\n[solver]\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\nconvection = \"central\"\n\
-           max_iterations = 50\n";
+        + "\n[solver]\nsteady_start = \"relaxed\"\ncoupling = \"SIMPLE\"\nrelax_u = 1.0\nrelax_p = 1.0\n\
+           convection = \"central\"\nmax_iterations = 50\n";
     let (code, err, out) = solve("diverge", &text);
     assert_eq!(code, 0, "{err}");
     assert!(

@@ -37,6 +37,7 @@ fn hagen_poiseuille_gradient_and_centreline_velocity() {
 fn anderson_acceleration_reaches_hagen_poiseuille() {
     let mut case = case("pipe-laminar.toml");
     case.solver.anderson_depth = 5;
+    case.solver.steady_start = Some(solver::SteadyStart::Relaxed);
     let u = case.flow.velocity.unwrap();
     let s = pipeline::solve(&case, u, |_| {}).unwrap();
     assert!(s.summary.converged);

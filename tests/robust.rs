@@ -67,7 +67,8 @@ fn a_flip_flopping_diffuser_is_not_called_converged_and_gets_a_time_averaged_ans
     );
     assert!(!every.settled());
     // The solver's own answer: not steady, but time-averaged, after both steady algorithms said
-    // why they gave up; its mean lies between the two states SIMPLEC flips between.
+    // why they gave up (k-epsilon's start is the relaxed one); its mean lies between the two
+    // states SIMPLEC flips between.
     let solved = pipeline::solve(&case, v, |_| {}).unwrap().summary;
     assert_eq!(solved.convergence, Convergence::TimeAveraged);
     let kinds: Vec<&str> = solved.fallbacks.iter().map(|f| f.from.as_str()).collect();
@@ -258,8 +259,9 @@ fn a_shedding_diffuser_is_reported_as_a_time_mean_over_whole_periods() {
 fn thin_gaps_behind_a_long_shallow_entry_cone_converge_from_the_default_start() {
     // A narrow throat ((d/D)^2 = 0.04) behind a 10-degree, 170 mm entry cone with a sudden exit,
     // gaps of 2 % of D, k-epsilon at Re_port 3000 and 8000, both ends: the kind of port that
-    // diverged in the p equation when issue 16 was filed. From the potential-flow start SIMPLEC
-    // answers by itself (no fallback), with a loss along the flow and mass balanced.
+    // diverged in the p equation when issue 16 was filed. From the potential-flow start the steady
+    // loop's first algorithm answers by itself (no fallback), with a loss along the flow and mass
+    // balanced.
     for re in [3000.0, 8000.0] {
         for ends in ["open", "closed"] {
             let v = re * 1e-6 / 0.02 * (0.02f64 / 0.1).powi(2);
@@ -283,14 +285,8 @@ fn thin_gaps_behind_a_long_shallow_entry_cone_converge_from_the_default_start() 
     }
 }
 
-#[test]
-fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplefoam() {
-    // The seed sudden port with k-omega SST on its y+ 0.5 mesh at 0.05 m/s: momentum and
-    // turbulence converge while continuity stays on a plateau (a stationary, not steady, flow).
-    // SIMPLEC hands it to the time loop without pseudo-transient continuation, and the time mean,
-    // known to integral_tolerance by its batch-means interval, lies within 1 % of simpleFoam's
-    // kOmegaSST on the same exported mesh (36 973 Pa, 742.2 N at its 500th iteration; BENCHMARKS.md
-    // section 1).
+/// The shipped seed sudden port (k-omega SST on its y+ 0.5 mesh).
+fn seed_sudden() -> Case {
     let text = portdamp::cases::EMBEDDED
         .iter()
         .find(|(f, _)| f.contains("sudden"))
@@ -298,6 +294,46 @@ fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplef
         .1;
     let case = Case::from_toml(text).unwrap();
     assert_eq!(case.flow.model.name(), "k-omega-sst", "the shipped model");
+    case
+}
+
+/// simpleFoam's kOmegaSST on the seed sudden port's exported mesh at 0.05 m/s, its 500th
+/// iteration (BENCHMARKS.md section 1): dp_total in Pa and F_z in N.
+const SIMPLEFOAM_SEED_SUDDEN: [f64; 2] = [36_973.0, 742.2];
+
+#[test]
+fn the_seed_sudden_port_with_sst_is_steady_from_the_pseudo_transient_start() {
+    // The default start reaches a steady state without a fallback: the mass balance that relaxed
+    // SIMPLEC holds on a plateau (below) falls with the growing pseudo-time step, and dp_total
+    // and F_z lie within 1 % of simpleFoam's on the same mesh.
+    let case = seed_sudden();
+    let s = pipeline::solve(&case, 0.05, |_| {}).unwrap().summary;
+    assert!(
+        s.converged && s.fallbacks.is_empty() && s.convergence != Convergence::TimeAveraged,
+        "{:?} {:?}",
+        s.convergence,
+        s.fallbacks
+    );
+    for (value, reference) in [s.dp_total_pa, s.force_z_n]
+        .into_iter()
+        .zip(SIMPLEFOAM_SEED_SUDDEN)
+    {
+        assert!(
+            (value / reference - 1.0).abs() < 0.01,
+            "{value} against {reference}"
+        );
+    }
+}
+
+#[test]
+fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplefoam() {
+    // The same port from the relaxed start: under SIMPLEC at 0.8 momentum and turbulence converge
+    // while continuity stays on a plateau (a stationary, not steady, iteration). SIMPLEC hands it
+    // to the time loop without pseudo-transient continuation, and the time mean, known to
+    // integral_tolerance by its batch-means interval, lies within 1 % of simpleFoam's kOmegaSST on
+    // the same exported mesh.
+    let mut case = seed_sudden();
+    case.solver.steady_start = Some(solver::SteadyStart::Relaxed);
     let s = pipeline::solve(&case, 0.05, |_| {}).unwrap().summary;
     assert_eq!(
         s.convergence,
@@ -314,8 +350,12 @@ fn a_stationary_sst_flow_is_handed_to_the_time_loop_and_its_mean_matches_simplef
     let t = s.time_average.expect("time statistics");
     let tolerance = case.solver.integral_tolerance;
     for (i, mean, reference) in [
-        (t.dp_total_interval, s.dp_total_pa, 36_973.0),
-        (t.force_z_interval, s.force_z_n, 742.2),
+        (
+            t.dp_total_interval,
+            s.dp_total_pa,
+            SIMPLEFOAM_SEED_SUDDEN[0],
+        ),
+        (t.force_z_interval, s.force_z_n, SIMPLEFOAM_SEED_SUDDEN[1]),
     ] {
         let i = i.expect("a batch-means interval");
         assert!(i.relative_half_width() < tolerance, "{i:?}");

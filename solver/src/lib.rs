@@ -58,7 +58,7 @@ pub mod u_eqn;
 pub mod verification;
 
 pub use error::SolverError;
-pub use settings::{ConvectionScheme, Fluid, PressureCoupling, SolverSettings};
+pub use settings::{ConvectionScheme, Fluid, PressureCoupling, SolverSettings, SteadyStart};
 
 pub use flow::{Flow, Residuals};
 pub use simple::SimpleSolver;

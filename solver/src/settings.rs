@@ -62,6 +62,18 @@ pub enum PressureCoupling {
     Simplec,
 }
 
+/// How the steady loop starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SteadyStart {
+    /// Pseudo-transient continuation from the local Courant number of `relax_u`, growing as
+    /// the residuals fall (switched evolution relaxation); the time loop when it gives no answer.
+    PseudoTransient,
+    /// SIMPLEC at the fixed relaxation `relax_u` (Anderson-accelerated with `anderson_depth`),
+    /// then pseudo-transient continuation, then the time loop.
+    Relaxed,
+}
+
 /// The linear solver of the pressure correction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -114,8 +126,12 @@ pub struct SolverSettings {
     pub integral_tolerance: f64,
     /// Iterations over which the integrals must have settled.
     pub settle_window: usize,
-    /// Differences the Anderson acceleration of SIMPLEC's outer iteration keeps (0: none).
+    /// Differences the Anderson acceleration of SIMPLEC's outer iteration keeps (0: none); only
+    /// with the relaxed start.
     pub anderson_depth: usize,
+    /// The steady loop's first algorithm; `None` takes the turbulence model's
+    /// ([`crate::turbulence::TurbulenceModel::steady_start`]; laminar flow: pseudo-transient).
+    pub steady_start: Option<SteadyStart>,
 }
 
 impl Default for SolverSettings {
@@ -156,6 +172,7 @@ impl Default for SolverSettings {
             integral_tolerance: 1e-3,
             settle_window: 300,
             anderson_depth: 0,
+            steady_start: None,
         }
     }
 }

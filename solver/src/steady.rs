@@ -1,6 +1,10 @@
-//! The steady loop: SIMPLEC as the fast path, pseudo-transient continuation when it fails, the
-//! time loop when no steady answer exists.
+//! The steady loop: pseudo-transient continuation (or, with the relaxed start, SIMPLEC at fixed
+//! relaxation and then pseudo-transient continuation when it fails), the time loop when no steady
+//! answer exists.
 //!
+//! By default the loop starts with pseudo-transient continuation at the local Courant number of
+//! SIMPLEC's relaxation: SIMPLEC at a fixed 0.8 held the seed ports' SST flows on continuity
+//! plateaus or crept towards their steady states, which the growing pseudo-time step reaches.
 //! The loop is given a [`StopCriterion`] and watches every iteration ([`Watch`]). When SIMPLEC
 //! diverges (a residual far above its best, a linear-solver failure, the divergence limit) the
 //! loop goes back to the best state it kept; when it stalls or runs into a limit cycle it goes on
@@ -16,6 +20,7 @@ use crate::coupling::OuterStep;
 use crate::error::SolverError;
 use crate::flow::{Flow, Residuals};
 use crate::monitor::{Approach, Convergence, IntegralMonitor, Sample};
+use crate::settings::SteadyStart;
 use crate::simple::SimpleSolver;
 use crate::stop::{StopCriterion, Trend, Watch};
 use crate::transient::{AverageStop, TimeAverage, TimeControls};
@@ -92,6 +97,14 @@ const COURANT_START: f64 = 1.0;
 /// than the default 0.8 (Courant 4), so the step may outgrow the relaxation that failed only
 /// while the residuals keep falling.
 const COURANT_MAX: f64 = 20.0;
+/// Times a continuity plateau halves the Courant numbers before the time loop takes it: the thin
+/// gaps behind a 10-degree entry cone at Re_port 3 000 (tests/robust.rs, k-epsilon, started
+/// pseudo-transient) drifted onto one at Courant 20 that the time loop then left for a steady
+/// state (continuity 1e-5); with the warm-start floor below, 3 more SST battery points answer steady.
+const PLATEAU_BACK_OFFS: usize = 1;
+/// The normalised residual a cold start's first iterations lie above (continuity 1-10, momentum
+/// 0.1-1 on the seed ports): the switched evolution relaxation measures its fall from here at least.
+const COLD_START_RESIDUAL: f64 = 1.0;
 /// Times pseudo-transient continuation halves its Courant numbers before it gives up: down to
 /// 1/16 of the start, an effective relaxation of 0.06.
 const BACK_OFFS: usize = 4;
@@ -155,9 +168,10 @@ impl SimpleSolver {
         self.solve_steady(flow, &stop, observe)
     }
 
-    /// Solves from `flow` until `stop` is met: SIMPLEC; pseudo-transient continuation if SIMPLEC
-    /// diverges, stalls or cycles; the time loop if that finds no steady answer either, reporting the
-    /// time mean over whole periods. Each steady phase has `stop.max_iterations` iterations.
+    /// Solves from `flow` until `stop` is met: pseudo-transient continuation (the relaxed start:
+    /// SIMPLEC, then pseudo-transient continuation if SIMPLEC diverges, stalls or cycles); the
+    /// time loop if that finds no steady answer either, reporting the time mean. Each steady phase
+    /// has `stop.max_iterations` iterations.
     pub fn solve_steady(
         &mut self,
         mut flow: Flow,
@@ -177,8 +191,26 @@ impl SimpleSolver {
         let mut fallbacks = Vec::new();
         let mut time_average = None;
         let mut time_series = Vec::new();
-        let mut end = self.simplec(&mut flow, stop, &mut record, &mut best, &mut observe);
-        let mut from = Algorithm::Simplec;
+        let (mut end, mut from) = match self.steady_start() {
+            SteadyStart::Relaxed => (
+                self.simplec(&mut flow, stop, &mut record, &mut best, &mut observe),
+                Algorithm::Simplec,
+            ),
+            SteadyStart::PseudoTransient => {
+                // From the Courant number of SIMPLEC's own relaxation (alpha = Co / (1 + Co)).
+                let alpha = self.settings.relax_u;
+                let courant = (alpha / (1.0 - alpha)).clamp(COURANT_START, COURANT_MAX);
+                let end = self.pseudo_transient(
+                    &mut flow,
+                    stop,
+                    &mut record,
+                    &mut best,
+                    &mut observe,
+                    courant,
+                );
+                (end, Algorithm::PseudoTransient)
+            }
+        };
         while from != Algorithm::TimeAccurate {
             let (iteration, reason) = match &end {
                 PhaseEnd::Converged(_) => break,
@@ -355,9 +387,25 @@ impl SimpleSolver {
         let (mut start, mut cap) = (courant_start, COURANT_MAX);
         let mut courant = start;
         let mut reference: Option<f64> = None;
-        let mut back_offs = 0;
+        let (mut back_offs, mut plateau_back_offs) = (0, 0);
+        // The first iteration of the current run at the capped Courant number with the turbulence
+        // relaxation's ramp behind: from there the map is stationary (SIMPLEC's at relaxation
+        // Co / (1 + Co)), and once the rate window lies in that run the extrapolated stop holds.
+        let mut capped_since: Option<usize> = None;
+        let ramp = if self.turbulence.is_some() {
+            self.settings.relax_ramp_iterations
+        } else {
+            0
+        };
         for it in first..first + stop.max_iterations {
             let relax_turbulence = self.settings.relax_turbulence_at(it + 1 - first);
+            if courant >= cap && it + 1 - first >= ramp {
+                capped_since.get_or_insert(it);
+            } else {
+                capped_since = None;
+            }
+            let stationary =
+                capped_since.is_some_and(|since| it >= since + crate::monitor::RATE_WINDOW);
             let step = OuterStep {
                 iteration: it,
                 inertia: Inertia::PseudoTime { courant },
@@ -366,7 +414,7 @@ impl SimpleSolver {
             };
             let trend = match self.outer_iteration(flow, &step) {
                 Ok(r) => {
-                    if let Some(end) = self.record(flow, &r, stop, record, observe, false) {
+                    if let Some(end) = self.record(flow, &r, stop, record, observe, stationary) {
                         return end;
                     }
                     let trend = watch.observe(&r, record.last_dp_total());
@@ -375,8 +423,14 @@ impl SimpleSolver {
                 }
                 Err(_) => Trend::Diverging,
             };
+            // A plateau may be the flow's (stationary, not steady) or the large pseudo-time step's
+            // own slow mode: once, the step is halved; a plateau that persists goes to the time
+            // loop.
             if trend == Trend::ContinuityPlateau {
-                return PhaseEnd::ContinuityPlateau(it);
+                if plateau_back_offs == PLATEAU_BACK_OFFS || back_offs == BACK_OFFS {
+                    return PhaseEnd::ContinuityPlateau(it);
+                }
+                plateau_back_offs += 1;
             }
             if trend != Trend::Improving {
                 if back_offs == BACK_OFFS {
@@ -396,10 +450,19 @@ impl SimpleSolver {
                 cap = (0.5 * cap).max(start);
                 courant = start;
                 reference = None;
+                capped_since = None;
                 watch = Watch::new(*stop, it + 1);
                 continue;
             }
-            let r0 = *reference.get_or_insert(watch.best_residual());
+            // The first run measures the fall from a cold start's normalised residuals (O(1-10),
+            // see `divergence_limit`) at least: a warm start near its answer takes the cap's
+            // step at once; after a back-off the step grows again from where the residuals are.
+            let floor = if back_offs == 0 {
+                COLD_START_RESIDUAL
+            } else {
+                0.0
+            };
+            let r0 = *reference.get_or_insert(watch.best_residual().max(floor));
             courant = (start * (r0 / watch.best_residual()).sqrt()).clamp(start, cap);
         }
         PhaseEnd::Exhausted
@@ -407,10 +470,11 @@ impl SimpleSolver {
 
     /// Records iteration `r` (residuals, the integrals' sample); `Some` when `stop` is met.
     /// `extrapolate` allows the extrapolated stop: only a stationary iteration (SIMPLEC at fixed
-    /// relaxation, once the turbulence relaxation's ramp is behind the rate window) contracts at
-    /// a steady rate; pseudo-time steps that grow with the residuals' fall do not, and on a
-    /// battery port (b17-37 reversed, open) they approached a state 2e-3 from the mean of the
-    /// unsteady flow the time loop then found.
+    /// relaxation, or pseudo-time steps at a Courant number that has stayed at its cap over the
+    /// rate window, once the turbulence relaxation's ramp is behind it) contracts at a steady
+    /// rate; pseudo-time steps that grow with the residuals' fall do not, and on a battery port
+    /// (b17-37 reversed, open) they approached a state 2e-3 from the mean of the unsteady flow
+    /// the time loop then found.
     fn record(
         &self,
         flow: &Flow,
@@ -464,6 +528,16 @@ impl SimpleSolver {
         if watch.best_iteration() == it && it >= best.iteration + SNAPSHOT_EVERY {
             *best = self.snapshot(it, flow);
         }
+    }
+
+    /// The steady loop's first algorithm: the settings', else the turbulence model's, else
+    /// (laminar flow) pseudo-transient continuation.
+    pub fn steady_start(&self) -> SteadyStart {
+        self.settings.steady_start.unwrap_or_else(|| {
+            self.turbulence
+                .as_ref()
+                .map_or(SteadyStart::PseudoTransient, |m| m.steady_start())
+        })
     }
 
     /// The lengths of the blocks of [`SimpleSolver::pack_state`]: u_z, u_r, p (cells), phi

@@ -29,7 +29,7 @@ use crate::boundary::BoundarySet;
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::settings::Fluid;
+use crate::settings::{Fluid, SteadyStart};
 use crate::terms::ddt::ddt;
 use crate::terms::{explicit_source, implicit_source};
 use geometry::{R, Z};
@@ -242,6 +242,13 @@ impl TurbulenceModel for KEpsilon {
 
     fn base(&self) -> &EddyViscosity {
         &self.base
+    }
+
+    /// Relaxed SIMPLEC: on the default k-epsilon battery (BENCHMARKS.md section 1) the
+    /// pseudo-transient start took 16 % more outer iterations (196 786 against 170 355) and
+    /// answered no point more.
+    fn steady_start(&self) -> SteadyStart {
+        SteadyStart::Relaxed
     }
 
     fn base_mut(&mut self) -> &mut EddyViscosity {

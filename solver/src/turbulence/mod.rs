@@ -22,7 +22,7 @@ use crate::boundary::BoundarySet;
 use crate::error::SolverError;
 use crate::field::Field;
 use crate::fvmesh::FvMesh;
-use crate::settings::{ConvectionScheme, Fluid};
+use crate::settings::{ConvectionScheme, Fluid, SteadyStart};
 use crate::terms::ddt::TimeScheme;
 
 /// What a model's correction reads of the flow.
@@ -161,6 +161,12 @@ pub trait TurbulenceModel: std::fmt::Debug + Send + Sync {
     /// Solves every equation once for the current flow; returns their normalised residuals in
     /// equation order and updates `mu_t`.
     fn correct(&mut self, inputs: &TurbulenceInputs) -> Result<Vec<f64>, SolverError>;
+    /// The steady loop's first algorithm when the settings name none. Pseudo-transient
+    /// continuation reached a steady state at all 14 SST points of the seed ports, where
+    /// relaxed SIMPLEC answered 6 by the time loop's mean (BENCHMARKS.md section 1).
+    fn steady_start(&self) -> SteadyStart {
+        SteadyStart::PseudoTransient
+    }
 
     /// The transported fields, in equation order.
     fn fields(&self) -> Vec<&Field> {
