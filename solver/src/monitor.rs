@@ -116,16 +116,17 @@ impl Approach {
                 })
                 .fold(0.0, f64::max)
         };
-        let components = |r: &Residuals| -> Vec<f64> {
-            [r.u_z, r.u_r, r.continuity]
-                .into_iter()
-                .chain(r.turbulence.iter().copied())
-                .collect()
+        // Residual `c` of an iteration: u_z, u_r, continuity, then the turbulence equations.
+        let component = |r: &Residuals, c: usize| match c {
+            0 => r.u_z,
+            1 => r.u_r,
+            2 => r.continuity,
+            _ => r.turbulence.get(c - 3).copied().unwrap_or(0.0),
         };
         let mut rho = 0.0f64;
-        for c in 0..components(&r[RATE_WINDOW - 1]).len() {
-            if components(&r[RATE_WINDOW - 1])[c] >= tolerance {
-                let v: Vec<f64> = r.iter().map(|r| components(r)[c]).collect();
+        for c in 0..3 + r[RATE_WINDOW - 1].turbulence.len() {
+            if component(&r[RATE_WINDOW - 1], c) >= tolerance {
+                let v: Vec<f64> = r.iter().map(|r| component(r, c)).collect();
                 rho = rho.max(slowest(&v));
             }
         }

@@ -42,9 +42,9 @@ pub struct SimpleSolver {
     pub reference_cell: Option<usize>,
     pub(crate) pressure_driven: Vec<bool>,
     /// Pressure-driven boundary faces with backflow conditions: (boundary index, the outflow
-    /// conditions on (u_z, u_r), the backflow's); the turbulence fields' outflow conditions are
-    /// the patch's.
-    backflow: Vec<(usize, [Condition; 2], Backflow)>,
+    /// conditions on (u_z, u_r), the backflow's, the patch's index, whose turbulence conditions
+    /// are the outflow's).
+    backflow: Vec<(usize, [Condition; 2], Backflow, usize)>,
     pub(crate) mu_face: Vec<f64>,
     pub(crate) mu_cell: Vec<f64>,
     momentum_solver: BiCgStab,
@@ -91,11 +91,17 @@ impl SimpleSolver {
         };
         let ni = mesh.n_internal();
         let mut backflow = Vec::new();
-        for (patch, cond) in mesh.mesh.patches.iter().zip(&boundaries.patches) {
+        for (p, (patch, cond)) in mesh
+            .mesh
+            .patches
+            .iter()
+            .zip(&boundaries.patches)
+            .enumerate()
+        {
             if let (Some(back), true) = (cond.backflow(), cond.pressure().is_fixed()) {
                 for f in patch.faces() {
                     let outflow_u = cond.velocity(mesh.mesh.face_centre[f]);
-                    backflow.push((f - ni, outflow_u, back.clone()));
+                    backflow.push((f - ni, outflow_u, back.clone(), p));
                 }
             }
         }
@@ -154,7 +160,7 @@ impl SimpleSolver {
             ));
         }
         let ni = mesh.n_internal();
-        for (b, outflow_u, _) in self.backflow.iter_mut() {
+        for (b, outflow_u, _, _) in self.backflow.iter_mut() {
             *outflow_u = boundaries
                 .of_face(mesh, ni + *b)
                 .velocity(mesh.mesh.face_centre[ni + *b]);
@@ -488,7 +494,7 @@ impl SimpleSolver {
             return;
         }
         let ni = self.mesh.n_internal();
-        for (b, outflow_u, back) in &self.backflow {
+        for (b, outflow_u, back, patch) in &self.backflow {
             let b = *b;
             let inflow = flow.phi[ni + b] < 0.0;
             let u = if inflow { back.velocity } else { *outflow_u };
@@ -496,7 +502,7 @@ impl SimpleSolver {
                 flow.u[c].conditions[b] = u[c];
             }
             if let Some(model) = self.turbulence.as_mut() {
-                let patch = self.boundaries.of_face(&self.mesh, ni + b);
+                let patch = &self.boundaries.patches[*patch];
                 for (i, field) in model.fields_mut().into_iter().enumerate() {
                     field.conditions[b] = match back.turbulence.get(i) {
                         Some(&condition) if inflow => condition,
