@@ -234,7 +234,7 @@ impl DesignerPort {
              [geometry]\nkind = \"port\"\nreservoir_diameter = {big_d:.6}\nport_diameter = {d:.6}\n\
              port_length = {l:.6}\nupstream_length = {up:.6}\ndownstream_length = {down:.6}\n\
              inlet = {inlet}\noutlet = {outlet}\n\
-             [flow]\nmodel = \"{model}\"\nvelocity = {v:.8}\nends = \"{ends}\"\n{mesh}",
+             [flow]\nmodel = \"{model}\"\nvelocity = {v:?}\nends = \"{ends}\"\n{mesh}",
             name = self.name,
             rho = WATER.0,
             mu = WATER.1,
