@@ -22,6 +22,11 @@ fn developed() -> (SimpleSolver, Flow) {
     let case =
         Case::from_toml(&text.replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"")).unwrap();
     assert_eq!(case.flow.model.name(), "k-epsilon");
+    // The graded mesh, not the log-layer one k-epsilon takes by default since issue 33.
+    let case = Case {
+        first_cell_yplus: None,
+        ..case
+    };
     let (mut solver, _) = pipeline::build_solver(&case, 0.05).unwrap();
     let mut flow = pipeline::starting_flow(&case, &mut solver, 0.05).unwrap();
     for it in 1..=200 {

@@ -45,6 +45,8 @@ fn main() {
     );
     for r in radial {
         let mut case = Case::from_toml(&text).unwrap();
+        // The graded mesh, not the log-layer one k-epsilon takes by default since issue 33.
+        case.first_cell_yplus = None;
         case.mesh.radial_cells = r;
         case.solver.pressure_solver = solver::settings::PressureSolverKind::Direct;
         let (mut s, _) = pipeline::build_solver(&case, 0.05).unwrap();

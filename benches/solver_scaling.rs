@@ -43,6 +43,8 @@ fn run_one(radial: usize, iterations: Option<usize>) {
     let mut case =
         Case::from_toml(&text.replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"")).unwrap();
     assert_eq!(case.flow.model.name(), "k-epsilon");
+    // The graded mesh, not the log-layer one k-epsilon takes by default since issue 33.
+    case.first_cell_yplus = None;
     case.mesh.radial_cells = radial;
     case.solver.max_iterations = iterations.unwrap_or(6000);
     let s = pipeline::solve(&case, 0.05, |_| {}).unwrap();

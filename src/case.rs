@@ -339,8 +339,9 @@ pub struct Case {
     pub port_diameter_m: f64,
     /// Mesh controls.
     pub mesh: MeshControls,
-    /// First-cell y+ the walls are meshed for (`mesh.first_cell_yplus`), from the estimated wall
-    /// shear at each velocity; `None` grades by `mesh.wall_grading`.
+    /// First-cell y+ the walls are meshed for (`mesh.first_cell_yplus`, else the model's own when
+    /// the case sets no `mesh.wall_grading`), from the estimated wall shear at each velocity;
+    /// `None` grades by `mesh.wall_grading`.
     pub first_cell_yplus: Option<f64>,
     /// Flow conditions.
     pub flow: FlowSpec,
@@ -680,9 +681,13 @@ impl Case {
             inlet_diameter_m: inlet_d,
             port_diameter_m: port_d,
             mesh,
+            // The model's wall mesh unless the case chose one: its own y+, or a grading ratio.
             first_cell_yplus: raw.mesh.first_cell_yplus.or_else(|| {
-                flow.model
-                    .turbulence()
+                raw.mesh
+                    .wall_grading
+                    .is_none()
+                    .then(|| flow.model.turbulence())
+                    .flatten()
                     .and_then(|m| m.wall_yplus.mesh_default)
             }),
             flow,

@@ -174,3 +174,27 @@ fn a_model_spread_meshes_the_second_model_for_its_own_wall_treatment() {
         "y+ {y:.1}: f {f:.5} against Colebrook {reference:.5}"
     );
 }
+
+#[test]
+fn the_log_law_k_epsilon_puts_its_first_cell_in_the_log_layer_unless_the_case_grades_the_walls() {
+    // Without mesh keys the wall functions' walls are meshed for their own range, y+ 30-100
+    // (Pope 2000, sec. 7.1.4), as solved on a developed pipe at Re 5e4; a case that sets
+    // mesh.wall_grading keeps the mesh graded by that ratio.
+    let text = |mesh: &str| {
+        format!(
+            "name = \"m\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[geometry]\nkind = \"pipe\"\n\
+             diameter = 0.02\nlength = 1.2\n[flow]\nmodel = \"k-epsilon\"\nvelocity = 2.5\n{mesh}"
+        )
+    };
+    let case = Case::from_toml(&text("")).unwrap();
+    let s = pipeline::solve(&case, 2.5, |_| {}).unwrap().summary;
+    assert!(s.converged);
+    assert!(
+        (30.0..=100.0).contains(&s.yplus_bore_mean),
+        "y+ {:.2}",
+        s.yplus_bore_mean
+    );
+    let graded = Case::from_toml(&text("[mesh]\nwall_grading = 4.0\n")).unwrap();
+    assert_eq!(graded.first_cell_yplus, None);
+    assert_eq!(graded.mesh.wall_grading, 4.0);
+}

@@ -112,7 +112,7 @@ pub const ENTRY: ModelEntry = ModelEntry {
     wall_yplus: super::WallRange {
         valid: &[[30.0, 100.0]],
         advised: 50.0,
-        mesh_default: None,
+        mesh_default: Some(50.0),
         wall_cell_refines: false,
     },
     build: |mesh, boundaries, fluid, initial| {
