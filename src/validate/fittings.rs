@@ -191,14 +191,23 @@ fn fitting_checks(sigmas: &[f64], re: f64, t: Treatment, cone: bool) -> anyhow::
         let name = label("sudden contraction", sigma);
         let (k_sharp, ok) = contraction(sigma, re, None, t)?;
         out.push(Check::converged(&name, ok));
-        out.push(Check::relative(
+        let check = Check::relative(
             &name,
             "loss coefficient K",
             k_sharp,
             rennels_contraction(sigma.sqrt()),
             CONTRACTION_TOLERANCE,
             "Rennels (2012)",
-        ));
+        );
+        out.push(if LOW_CONTRACTION_LOSS.contains(&t.model) {
+            check.reported(
+                "the model's sharp-contraction loss is low, 23-27 % below Rennels on log-layer \
+                 meshes and about 43 % on resolved walls, the same in simpleFoam's kOmegaSST \
+                 (BENCHMARKS.md section 7); the correlations spread by about 15 %",
+            )
+        } else {
+            check
+        });
         if !cone {
             continue;
         }
@@ -223,6 +232,9 @@ const EXPANSION_TOLERANCE: f64 = 0.10;
 /// Contractions against Rennels: the published correlations for the sharp-edged contraction
 /// (Rennels & Hudson 2012, Idelchik diagram 3-9, Crane TP-410) spread by about 15 %.
 const CONTRACTION_TOLERANCE: f64 = 0.15;
+/// Models whose sharp-contraction loss lies below that spread, in OpenFOAM as here (issue 33:
+/// their contraction rows are reported beside Rennels, not required).
+const LOW_CONTRACTION_LOSS: &[&str] = &["k-omega-sst"];
 
 /// The fitting checks: area ratios 1/9 and 1/4 at Re 2e4 with the log-law k-epsilon on its
 /// y+ ~ 50 mesh, and (full run) area ratios 0.1, 0.25 and 0.5 at Re 2e4 and 1e5 with the

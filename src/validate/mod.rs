@@ -51,8 +51,11 @@ pub struct Check {
     /// What is checked: `relative` (|rel. err| <= tolerance), `at-most` or `at-least` (the
     /// computed value against `reference` as a bound).
     pub kind: CheckKind,
-    /// Whether the check passed.
+    /// Whether the comparison holds.
     pub pass: bool,
+    /// False for a reported comparison: a model's documented deficit or a published figure known
+    /// only roughly, shown beside the reference and never failing the run.
+    pub required: bool,
     /// Where the reference comes from, or what an inequality means.
     pub note: String,
 }
@@ -89,7 +92,18 @@ impl Check {
             tolerance,
             kind: CheckKind::Relative,
             pass: relative_error.abs() <= tolerance,
+            required: true,
             note: note.to_string(),
+        }
+    }
+
+    /// The same comparison, reported beside its reference instead of required (`why`: the
+    /// documented reason, appended to the note).
+    pub fn reported(self, why: &str) -> Check {
+        Check {
+            required: false,
+            note: format!("{}; reported, not required: {why}", self.note),
+            ..self
         }
     }
 
@@ -135,6 +149,7 @@ impl Check {
             } else {
                 computed >= bound
             },
+            required: true,
             note: note.to_string(),
         }
     }
@@ -154,9 +169,9 @@ pub struct Report {
 }
 
 impl Report {
-    /// True when every check passed.
+    /// True when every required check passed.
     pub fn passed(&self) -> bool {
-        self.checks.iter().all(|c| c.pass)
+        self.checks.iter().all(|c| c.pass || !c.required)
     }
 
     /// The table a user reads.
@@ -190,14 +205,25 @@ pub fn table(checks: &[Check]) -> String {
             reference,
             error,
             tolerance,
-            if c.pass { "pass" } else { "FAIL" }
+            match (c.required, c.pass) {
+                (true, true) => "pass",
+                (true, false) => "FAIL",
+                (false, true) => "reported: holds",
+                (false, false) => "reported: does not hold",
+            }
         ));
     }
-    let failed = checks.iter().filter(|c| !c.pass).count();
+    let failed = checks.iter().filter(|c| c.required && !c.pass).count();
+    let reported = checks.iter().filter(|c| !c.required).count();
     out.push_str(&format!(
-        "{} passed, {} failed\n",
-        checks.len() - failed,
-        failed
+        "{} passed, {} failed{}\n",
+        checks.len() - failed - reported,
+        failed,
+        if reported > 0 {
+            format!(", {reported} reported beside their references")
+        } else {
+            String::new()
+        }
     ));
     out
 }
@@ -273,5 +299,34 @@ mod tests {
             "{t}"
         );
         assert!(t.ends_with("2 passed, 1 failed\n"), "{t}");
+    }
+
+    #[test]
+    fn a_reported_comparison_shows_its_outcome_and_never_fails_the_run() {
+        // 30 % off a reference whose published spread is 15 %: a FAIL when required, a row that
+        // says it does not hold when reported, and the run passes only in the second case.
+        let check = Check::relative("contraction", "K", 0.7, 1.0, 0.15, "Rennels (2012)");
+        let required = Report {
+            quick: true,
+            checks: vec![check.clone()],
+            notes: Vec::new(),
+            wall_seconds: 0.0,
+        };
+        assert!(!required.passed());
+        let reported = Report {
+            checks: vec![check.reported("the model's documented deficit")],
+            ..required
+        };
+        assert!(reported.passed());
+        let t = reported.table();
+        assert!(
+            t.contains("reported: does not hold") && t.contains("-0.3000"),
+            "{t}"
+        );
+        assert!(
+            t.ends_with("0 passed, 0 failed, 1 reported beside their references\n"),
+            "{t}"
+        );
+        assert!(!reported.checks[0].pass && !reported.checks[0].required);
     }
 }

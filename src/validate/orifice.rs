@@ -151,7 +151,9 @@ pub fn checks() -> anyhow::Result<Vec<Check>> {
     let departure = |p: &Point, of: fn(&Point) -> f64| of(p) / of(&lin) - 1.0;
     let resistance = |p: &Point| p.resistance;
     let end = |p: &Point| p.end_correction_m;
-    // (point, its label, quantity, departure, upper bound or lower, what the reference says)
+    // (point, its label, quantity, departure, upper bound or lower, what the reference says,
+    // required: the reactance onset is known here only as the abstract's threshold, so the
+    // model's onset is reported beside it, issue 33)
     let onsets = [
         (
             r_below,
@@ -160,6 +162,7 @@ pub fn checks() -> anyhow::Result<Vec<Check>> {
             departure(&r_below, resistance),
             true,
             "linear below V/sqrt(nu w) = 3",
+            true,
         ),
         (
             r_above,
@@ -168,6 +171,7 @@ pub fn checks() -> anyhow::Result<Vec<Check>> {
             departure(&r_above, resistance),
             false,
             "nonlinear above V/sqrt(nu w) = 3",
+            true,
         ),
         (
             x_below,
@@ -176,6 +180,7 @@ pub fn checks() -> anyhow::Result<Vec<Check>> {
             departure(&x_below, end).abs(),
             true,
             "linear below V/(w d) = 0.1 while R is not",
+            false,
         ),
         (
             x_above,
@@ -184,17 +189,38 @@ pub fn checks() -> anyhow::Result<Vec<Check>> {
             -departure(&x_above, end),
             false,
             "the end correction falls above V/(w d) = 0.1",
+            false,
         ),
     ];
-    for (p, label, quantity, value, upper, reference) in onsets {
-        out.push(Check::bound(
+    // Where the model's end correction turns nonlinear, bracketed by the two reactance runs.
+    let model_onset = if departure(&x_below, end).abs() > ONSET_DEPARTURE {
+        format!("below V/(w d) {:.3}", REACTANCE_ONSET / 3.0)
+    } else if -departure(&x_above, end) >= ONSET_DEPARTURE {
+        format!(
+            "between V/(w d) {:.3} and {:.1}",
+            REACTANCE_ONSET / 3.0,
+            3.0 * REACTANCE_ONSET
+        )
+    } else {
+        format!("above V/(w d) {:.1}", 3.0 * REACTANCE_ONSET)
+    };
+    for (p, label, quantity, value, upper, reference, required) in onsets {
+        let check = Check::bound(
             &name(&p, label),
             quantity,
             value,
             ONSET_DEPARTURE,
             upper,
             &format!("{reference}; {source}"),
-        ));
+        );
+        out.push(if !required {
+            check.reported(&format!(
+                "published onset V/(w d) {REACTANCE_ONSET}, known only as a threshold; the \
+                 model's lies {model_onset}"
+            ))
+        } else {
+            check
+        });
     }
     Ok(out)
 }
