@@ -252,6 +252,32 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
         .warnings
         .iter()
         .any(|w| matches!(w, SweepWarning::DamperVelocityOutOfRange { points: 51, .. })));
+    // The warning names the value outside, the largest amplitude above the table's top, and
+    // not the end of the range that is inside.
+    let largest = out
+        .damper_velocity_amplitude_m_s
+        .iter()
+        .fold(0.0f64, |a, v| a.max(*v));
+    let w = out
+        .warnings
+        .iter()
+        .find_map(|w| match w {
+            SweepWarning::DamperVelocityOutOfRange { below, above, .. } => Some((
+                below.is_some(),
+                above.map(|o| (o.amplitude_m_s, o.table_end_m_s)),
+                w.to_string(),
+            )),
+            _ => None,
+        })
+        .unwrap();
+    assert_eq!((w.0, w.1), (false, Some((largest, 0.01))));
+    assert!(
+        w.2.contains(&format!("up to {largest:.3e} m/s at "))
+            && w.2.contains("where the table's highest is 1.000e-2")
+            && !w.2.contains("down to"),
+        "{}",
+        w.2
+    );
     // The damper state is also reported by the single-frequency solve.
     let x = solve_damper(
         &sys,
@@ -265,4 +291,42 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
     assert_eq!(x.range, TableRange::Above);
     let dx = damper_displacement_m(&sys, &x.response_m).norm();
     assert!((2.0 * PI * 0.1 * dx - x.velocity_amplitude_m_s).abs() < 1e-12);
+}
+
+#[test]
+fn a_velocity_below_the_table_is_named_as_the_smallest_amplitude() {
+    // The same absorber against a table that starts far above its damper's speeds: every
+    // frequency lies below it, and the warning names the smallest amplitude, not the largest.
+    let sys = figure_b3();
+    let table = table_of(|v| 0.02 * v * v, (1..=10).map(|i| 100.0 * i as f64));
+    let damper = PortDamper::new(table, DampingMethod::EnergyIntegral).unwrap();
+    let mut options = SweepOptions::linear(10.0);
+    options.damper = Some(&damper);
+    let grid = FrequencyGrid {
+        start_hz: 0.05,
+        stop_hz: 0.3,
+        points: 51,
+    };
+    let out = frf_sweep(&sys, &grid, &options).unwrap();
+    assert!(out.damper_range.iter().all(|r| *r == TableRange::Below));
+    let smallest = out
+        .damper_velocity_amplitude_m_s
+        .iter()
+        .fold(f64::INFINITY, |a, v| a.min(*v));
+    let w = out
+        .warnings
+        .iter()
+        .find(|w| matches!(w, SweepWarning::DamperVelocityOutOfRange { .. }))
+        .unwrap();
+    assert!(matches!(
+        w,
+        SweepWarning::DamperVelocityOutOfRange { below: Some(b), above: None, .. }
+            if b.amplitude_m_s == smallest && b.table_end_m_s == 100.0
+    ));
+    let text = w.to_string();
+    assert!(
+        text.contains(&format!("down to {smallest:.3e} m/s at "))
+            && text.contains("where the table's lowest is 1.000e2"),
+        "{text}"
+    );
 }

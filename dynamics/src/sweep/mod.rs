@@ -37,7 +37,9 @@ use crate::spring::SpringTable;
 mod result;
 mod summary;
 
-pub use result::{FrfSweep, Notch, NotchFloor, Peak, PointFailure, ResponseCurve, SweepWarning};
+pub use result::{
+    FrfSweep, Notch, NotchFloor, OutsideTable, Peak, PointFailure, ResponseCurve, SweepWarning,
+};
 
 /// Linearly spaced frequencies `start, ..., stop` (`points >= 2`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

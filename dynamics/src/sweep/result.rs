@@ -73,6 +73,18 @@ pub struct PointFailure {
     pub error: DynamicsError,
 }
 
+/// A damper velocity amplitude outside the damping table, with the table's end it passed (an
+/// oscillating map's speed range moves with the frequency).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OutsideTable {
+    /// The amplitude, m/s.
+    pub amplitude_m_s: f64,
+    /// Its frequency, Hz.
+    pub frequency_hz: f64,
+    /// The table's lowest (below) or highest (above) speed at that frequency, m/s.
+    pub table_end_m_s: f64,
+}
+
 /// Conditions the caller should report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
@@ -94,8 +106,10 @@ pub enum SweepWarning {
         first_hz: f64,
         /// Highest such frequency.
         last_hz: f64,
-        /// Largest amplitude found.
-        max_velocity_m_s: f64,
+        /// The smallest amplitude below the table's lowest speed, if any.
+        below: Option<OutsideTable>,
+        /// The largest amplitude above the table's highest speed, if any.
+        above: Option<OutsideTable>,
         /// The table's covered speed range.
         table_range_m_s: (f64, f64),
     },
@@ -179,14 +193,33 @@ impl std::fmt::Display for SweepWarning {
                 points,
                 first_hz,
                 last_hz,
-                max_velocity_m_s,
+                below,
+                above,
                 table_range_m_s: (lo, hi),
-            } => write!(
-                f,
-                "at {points} frequencies between {first_hz:.3} and {last_hz:.3} Hz the damper velocity \
-                 amplitude (up to {max_velocity_m_s:.3e} m/s) lies outside the damping table's \
-                 {lo:.3e}..{hi:.3e} m/s: the table's end values were extrapolated"
-            ),
+            } => {
+                // Name the values outside, not the range's other end.
+                let name = |o: &OutsideTable, side: &str| {
+                    format!(
+                        "{side} {:.3e} m/s at {:.3} Hz, where the table's {} is {:.3e}",
+                        o.amplitude_m_s,
+                        o.frequency_hz,
+                        if side == "down to" { "lowest" } else { "highest" },
+                        o.table_end_m_s
+                    )
+                };
+                let offenders: Vec<String> = below
+                    .iter()
+                    .map(|o| name(o, "down to"))
+                    .chain(above.iter().map(|o| name(o, "up to")))
+                    .collect();
+                write!(
+                    f,
+                    "at {points} frequencies between {first_hz:.3} and {last_hz:.3} Hz the damper \
+                     velocity amplitude lies outside the damping table's {lo:.3e}..{hi:.3e} m/s at {last_hz:.3} Hz ({}): \
+                     the table's end values were extrapolated",
+                    offenders.join("; ")
+                )
+            }
             SweepWarning::NoIsolationFrequency { message } => write!(f, "{message}"),
             SweepWarning::FixedPointNotConverged { what } => {
                 write!(f, "the frequency-dependent {what} did not settle")

@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use super::result::{FrfSweep, Notch, NotchFloor, Peak, SweepWarning};
+use super::result::{FrfSweep, Notch, NotchFloor, OutsideTable, Peak, SweepWarning};
 use super::SweepOptions;
 use crate::absorber::AbsorberSystem;
 use crate::error::DynamicsError;
@@ -154,16 +154,36 @@ fn range_warnings(options: &SweepOptions, out: &mut FrfSweep) {
     }
     let damper = outside(&out.damper_range);
     if let (Some(&a), Some(&b), Some(d)) = (damper.first(), damper.last(), options.damper) {
-        let max_velocity_m_s = damper
-            .iter()
-            .map(|&i| out.damper_velocity_amplitude_m_s[i])
-            .fold(0.0, f64::max);
+        let (v, flags) = (&out.damper_velocity_amplitude_m_s, &out.damper_range);
+        // The furthest amplitude outside on `range`'s side: the smallest below, the largest above.
+        let furthest = |range: TableRange| {
+            let sign = if range == TableRange::Below {
+                -1.0
+            } else {
+                1.0
+            };
+            damper
+                .iter()
+                .filter(|&&i| flags[i] == range)
+                .max_by(|&&i, &&j| (sign * v[i]).total_cmp(&(sign * v[j])))
+                .map(|&i| {
+                    let (lo, hi) = d.speed_range_m_s(f[i]);
+                    OutsideTable {
+                        amplitude_m_s: v[i],
+                        frequency_hz: f[i],
+                        table_end_m_s: if range == TableRange::Below { lo } else { hi },
+                    }
+                })
+        };
+        let (below, above) = (furthest(TableRange::Below), furthest(TableRange::Above));
+        let (first_hz, last_hz) = (f[a], f[b]);
         out.warnings.push(SweepWarning::DamperVelocityOutOfRange {
             points: damper.len(),
-            first_hz: f[a],
-            last_hz: f[b],
-            max_velocity_m_s,
-            table_range_m_s: d.speed_range_m_s(f[b]),
+            first_hz,
+            last_hz,
+            below,
+            above,
+            table_range_m_s: d.speed_range_m_s(last_hz),
         });
     }
 }
