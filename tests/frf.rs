@@ -201,6 +201,21 @@ fn default_job_writes_both_ports_and_the_report() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // One source for the terminal and the report: every FRF warning the terminal gave is in
+    // report.md (the sweeps' own warnings name keys and stay on the terminal).
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let frf_warnings: Vec<&str> = stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("warning: "))
+        .filter(|w| w.contains(" port: ") || w.contains(" map: "))
+        .collect();
+    assert!(
+        !frf_warnings.is_empty(),
+        "the default job warns of its maps' extrapolation"
+    );
+    for w in frf_warnings {
+        assert!(report.contains(&format!("- {w}")), "report.md lacks {w:?}");
+    }
     for needle in [
         "| sudden |",
         "| conical |",

@@ -69,6 +69,8 @@ struct WayResult {
     isolation_frequency_hz: Option<f64>,
     /// The port-fluid mass at the notch, kg.
     port_mass_kg: Option<f64>,
+    /// The FRF's warnings and failed frequencies, as the terminal gave them.
+    warnings: Vec<String>,
 }
 
 /// The notch figures of `frf` on `system`'s lever: the isolation frequency is the fixed point
@@ -97,6 +99,12 @@ fn way(
         notch: summary.notch,
         isolation_frequency_hz,
         port_mass_kg,
+        warnings: summary
+            .warnings
+            .iter()
+            .map(ToString::to_string)
+            .chain(summary.failures.iter().map(ToString::to_string))
+            .collect(),
     }
 }
 
@@ -248,8 +256,18 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
                     model.model.frequency.force_amplitude_n,
                     mode_shapes(&system)?,
                 )?;
-                print_summary(&format!("{} port, {tag} map", case.name), &s);
-                ways.push(way(&f, &s, &system, model.spring.as_ref()));
+                let w = way(&f, &s, &system, model.spring.as_ref());
+                // The terminal gives the isolation frequency report.md gives: with the map's
+                // port-fluid mass at the notch, not the bore-equivalent one.
+                let shown = FrfSummary {
+                    isolation_frequency_hz: w.isolation_frequency_hz,
+                    ..s.clone()
+                };
+                print_summary(&format!("{} port, {tag} map", case.name), &shown);
+                if let Some(m) = w.port_mass_kg {
+                    crate::say!("  (isolation frequency with the map's port-fluid mass at the notch, {m:.5} kg)");
+                }
+                ways.push(w);
             }
             let [qs, osc]: [WayResult; 2] = ways.try_into().ok().expect("two ways");
             oscillating = Some(([qs, osc], *source));
@@ -400,6 +418,13 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
     for p in ports {
         for w in p.summary.warnings.iter().chain(&p.summary.failures) {
             r.push_str(&format!("- {} port: {w}\n", p.name));
+        }
+        if let Some((ways, _)) = &p.oscillating {
+            for (w, tag) in ways.iter().zip(["quasi-steady", "oscillating"]) {
+                for text in &w.warnings {
+                    r.push_str(&format!("- {} port, {tag} map: {text}\n", p.name));
+                }
+            }
         }
     }
     r.push_str(&model_spread(ports));
