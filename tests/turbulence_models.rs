@@ -53,14 +53,17 @@ fn a_pipe_meshed_by_first_cell_yplus_has_that_y_plus_as_solved() {
     }
 }
 
+/// A water pipe of 20 mm bore and `length_m` with `model` at `velocity` m/s, then `extra` keys.
+fn water_pipe(model: &str, length_m: f64, velocity: f64, extra: &str) -> String {
+    format!(
+        "name = \"m\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[geometry]\nkind = \"pipe\"\n\
+         diameter = 0.02\nlength = {length_m}\n[flow]\nmodel = \"{model}\"\nvelocity = {velocity}\n{extra}"
+    )
+}
+
 #[test]
 fn the_models_are_selected_by_name_and_an_unknown_one_is_refused_with_the_list() {
-    let text = |model: &str| {
-        format!(
-            "name = \"m\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[geometry]\nkind = \"pipe\"\n\
-             diameter = 0.02\nlength = 0.2\n[flow]\nmodel = \"{model}\"\nvelocity = 1.0\n"
-        )
-    };
+    let text = |model: &str| water_pipe(model, 0.2, 1.0, "");
     for model in ["laminar", "k-epsilon", "k-epsilon-two-layer", "k-omega-sst"] {
         let case = portdamp::case::Case::from_toml(&text(model)).unwrap();
         assert_eq!(case.flow.model.name(), model);
@@ -180,12 +183,7 @@ fn the_log_law_k_epsilon_puts_its_first_cell_in_the_log_layer_unless_the_case_gr
     // Without mesh keys the wall functions' walls are meshed for their own range, y+ 30-100
     // (Pope 2000, sec. 7.1.4), as solved on a developed pipe at Re 5e4; a case that sets
     // mesh.wall_grading keeps the mesh graded by that ratio.
-    let text = |mesh: &str| {
-        format!(
-            "name = \"m\"\n[fluid]\ndensity = 1000.0\nviscosity = 1.0e-3\n[geometry]\nkind = \"pipe\"\n\
-             diameter = 0.02\nlength = 1.2\n[flow]\nmodel = \"k-epsilon\"\nvelocity = 2.5\n{mesh}"
-        )
-    };
+    let text = |mesh: &str| water_pipe("k-epsilon", 1.2, 2.5, mesh);
     let case = Case::from_toml(&text("")).unwrap();
     let s = pipeline::solve(&case, 2.5, |_| {}).unwrap().summary;
     assert!(s.converged);

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use dynamics::damping::DAMPING_CSV_HEADER;
 use dynamics::frf::{foundation_force_n, receptance};
 use dynamics::nonlinear::{damper_displacement_m, iterate_damper};
-use dynamics::sweep::SweepWarning;
+use dynamics::sweep::{FrfSweep, SweepWarning};
 use dynamics::{
     frf_sweep, solve_damper, AbsorberSystem, DampingMethod, DampingTable, DynamicsError,
     FrequencyGrid, IterationSettings, Lever, PortDamper, SeedSystem, SweepOptions, TableRange,
@@ -234,10 +234,9 @@ fn non_convergence_is_a_typed_error_and_a_sweep_failure() {
     ));
 }
 
-#[test]
-fn velocity_outside_the_table_is_flagged_not_hidden() {
-    let sys = figure_b3();
-    let table = table_of(|v| 0.02 * v * v, (1..=10).map(|i| 0.001 * i as f64));
+/// Figure B3's absorber swept over 0.05-0.3 Hz against a quadratic damping table at `speeds`.
+fn sweep_against(speeds: impl IntoIterator<Item = f64>) -> (PortDamper, FrfSweep) {
+    let table = table_of(|v| 0.02 * v * v, speeds);
     let damper = PortDamper::new(table, DampingMethod::EnergyIntegral).unwrap();
     let mut options = SweepOptions::linear(10.0);
     options.damper = Some(&damper);
@@ -246,7 +245,14 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
         stop_hz: 0.3,
         points: 51,
     };
-    let out = frf_sweep(&sys, &grid, &options).unwrap();
+    let out = frf_sweep(&figure_b3(), &grid, &options).unwrap();
+    (damper, out)
+}
+
+#[test]
+fn velocity_outside_the_table_is_flagged_not_hidden() {
+    let sys = figure_b3();
+    let (damper, out) = sweep_against((1..=10).map(|i| 0.001 * i as f64));
     assert!(out.damper_range.iter().all(|r| *r == TableRange::Above));
     assert!(out
         .warnings
@@ -297,17 +303,7 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
 fn a_velocity_below_the_table_is_named_as_the_smallest_amplitude() {
     // The same absorber against a table that starts far above its damper's speeds: every
     // frequency lies below it, and the warning names the smallest amplitude, not the largest.
-    let sys = figure_b3();
-    let table = table_of(|v| 0.02 * v * v, (1..=10).map(|i| 100.0 * i as f64));
-    let damper = PortDamper::new(table, DampingMethod::EnergyIntegral).unwrap();
-    let mut options = SweepOptions::linear(10.0);
-    options.damper = Some(&damper);
-    let grid = FrequencyGrid {
-        start_hz: 0.05,
-        stop_hz: 0.3,
-        points: 51,
-    };
-    let out = frf_sweep(&sys, &grid, &options).unwrap();
+    let (_, out) = sweep_against((1..=10).map(|i| 100.0 * i as f64));
     assert!(out.damper_range.iter().all(|r| *r == TableRange::Below));
     let smallest = out
         .damper_velocity_amplitude_m_s
