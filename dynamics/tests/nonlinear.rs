@@ -280,6 +280,8 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
     assert!(
         w.2.contains(&format!("up to {largest:.3e} m/s at "))
             && w.2.contains("where the table's highest is 1.000e-2")
+            // A plain table's range does not move with the frequency: no frequency after it.
+            && w.2.contains("the damping table's 1.000e-3..1.000e-2 m/s (up to")
             && !w.2.contains("down to"),
         "{}",
         w.2

@@ -110,8 +110,10 @@ pub enum SweepWarning {
         below: Option<OutsideTable>,
         /// The largest amplitude above the table's highest speed, if any.
         above: Option<OutsideTable>,
-        /// The table's covered speed range.
+        /// The table's covered speed range (at `last_hz` when it moves with the frequency).
         table_range_m_s: (f64, f64),
+        /// Whether the table's speed range moves with the frequency (an oscillating map's).
+        range_moves: bool,
     },
     /// The isolation frequency has no real root.
     NoIsolationFrequency {
@@ -196,7 +198,13 @@ impl std::fmt::Display for SweepWarning {
                 below,
                 above,
                 table_range_m_s: (lo, hi),
+                range_moves,
             } => {
+                let at = if *range_moves {
+                    format!(" at {last_hz:.3} Hz")
+                } else {
+                    String::new()
+                };
                 // Name the values outside, not the range's other end.
                 let name = |o: &OutsideTable, side: &str| {
                     format!(
@@ -215,7 +223,7 @@ impl std::fmt::Display for SweepWarning {
                 write!(
                     f,
                     "at {points} frequencies between {first_hz:.3} and {last_hz:.3} Hz the damper \
-                     velocity amplitude lies outside the damping table's {lo:.3e}..{hi:.3e} m/s at {last_hz:.3} Hz ({}): \
+                     velocity amplitude lies outside the damping table's {lo:.3e}..{hi:.3e} m/s{at} ({}): \
                      the table's end values were extrapolated",
                     offenders.join("; ")
                 )

@@ -184,6 +184,7 @@ fn range_warnings(options: &SweepOptions, out: &mut FrfSweep) {
             below,
             above,
             table_range_m_s: d.speed_range_m_s(last_hz),
+            range_moves: d.speed_range_m_s(first_hz) != d.speed_range_m_s(last_hz),
         });
     }
 }
