@@ -682,13 +682,12 @@ impl Case {
             port_diameter_m: port_d,
             mesh,
             // The model's wall mesh unless the case chose one: its own y+, or a grading ratio.
-            first_cell_yplus: raw.mesh.first_cell_yplus.or_else(|| {
-                raw.mesh
-                    .wall_grading
-                    .is_none()
-                    .then(|| flow.model.turbulence())
-                    .flatten()
-                    .and_then(|m| m.wall_yplus.mesh_default)
+            first_cell_yplus: raw.mesh.first_cell_yplus.or(match raw.mesh.wall_grading {
+                Some(_) => None,
+                None => flow
+                    .model
+                    .turbulence()
+                    .and_then(|m| m.wall_yplus.mesh_default),
             }),
             flow,
             solver: raw.solver,

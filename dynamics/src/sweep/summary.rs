@@ -155,27 +155,19 @@ fn range_warnings(options: &SweepOptions, out: &mut FrfSweep) {
     let damper = outside(&out.damper_range);
     if let (Some(&a), Some(&b), Some(d)) = (damper.first(), damper.last(), options.damper) {
         let (v, flags) = (&out.damper_velocity_amplitude_m_s, &out.damper_range);
-        // The furthest amplitude outside on `range`'s side: the smallest below, the largest above.
-        let furthest = |range: TableRange| {
-            let sign = if range == TableRange::Below {
-                -1.0
-            } else {
-                1.0
-            };
-            damper
-                .iter()
-                .filter(|&&i| flags[i] == range)
-                .max_by(|&&i, &&j| (sign * v[i]).total_cmp(&(sign * v[j])))
-                .map(|&i| {
-                    let (lo, hi) = d.speed_range_m_s(f[i]);
-                    OutsideTable {
-                        amplitude_m_s: v[i],
-                        frequency_hz: f[i],
-                        table_end_m_s: if range == TableRange::Below { lo } else { hi },
-                    }
-                })
+        let on = |range: TableRange| damper.iter().copied().filter(move |&i| flags[i] == range);
+        let at = |i: usize, end: f64| OutsideTable {
+            amplitude_m_s: v[i],
+            frequency_hz: f[i],
+            table_end_m_s: end,
         };
-        let (below, above) = (furthest(TableRange::Below), furthest(TableRange::Above));
+        // The furthest outside on each side, against the table's end at its own frequency.
+        let below = on(TableRange::Below)
+            .min_by(|&i, &j| v[i].total_cmp(&v[j]))
+            .map(|i| at(i, d.speed_range_m_s(f[i]).0));
+        let above = on(TableRange::Above)
+            .max_by(|&i, &j| v[i].total_cmp(&v[j]))
+            .map(|i| at(i, d.speed_range_m_s(f[i]).1));
         let (first_hz, last_hz) = (f[a], f[b]);
         out.warnings.push(SweepWarning::DamperVelocityOutOfRange {
             points: damper.len(),
