@@ -97,6 +97,10 @@ enum Command {
         /// refused), with a warning per row.
         #[arg(long)]
         skip_unconverged: bool,
+        /// When the port recorded with --damping/--oscillation differs from the model file's:
+        /// `table` or `model` says which the FRF rests on (without it the mismatch is refused).
+        #[arg(long, value_enum)]
+        port_from: Option<commands::frf::PortFrom>,
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -345,6 +349,7 @@ fn main() -> ExitCode {
             damping,
             oscillation,
             skip_unconverged,
+            port_from,
             out,
             force,
         } => commands::frf::run(
@@ -353,6 +358,7 @@ fn main() -> ExitCode {
                 damping: damping.as_deref(),
                 oscillation: oscillation.as_deref(),
                 skip_unconverged,
+                port_from,
             },
             &out,
             existing(force),

@@ -428,3 +428,129 @@ fn frf_refuses_tables_no_port_gives_and_warns_of_a_notch_out_of_range() {
         "{err}"
     );
 }
+
+/// A three-velocity laminar sweep of designer port `i` of the battery generator (not a seed
+/// port) into `dir/sweep`; its damping.csv.
+fn designer_sweep(dir: &Path, i: usize) -> PathBuf {
+    use portdamp::validate::battery::{self, Point};
+    let port = &battery::designer_ports(battery::SEED, battery::PORTS)[i];
+    let point = Point::laminar_closed(i);
+    let v = port.velocity(&point);
+    let case = port.case_toml(&point).replace(
+        "[flow]\n",
+        &format!(
+            "[flow]\nvelocities = [{:.8}, {:.8}, {:.8}]\n",
+            0.5 * v,
+            v,
+            1.5 * v
+        ),
+    ) + "[mesh]\nradial_cells = 8\n";
+    std::fs::write(dir.join("sweep.toml"), case).unwrap();
+    let out = dir.join("sweep");
+    let o = Command::new(BIN)
+        .args(["sweep", dir.join("sweep.toml").to_str().unwrap(), "--quiet"])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out.join("damping.csv")
+}
+
+/// The model file `model` with its `[hydraulic]` table replaced by `port` (damping.json's
+/// `port.hydraulic` record).
+fn with_hydraulic(model: &str, port: &serde_json::Value) -> String {
+    let start = model.find("\n[hydraulic]").unwrap() + 1;
+    let end = start + model[start..].find("\n[spring]").unwrap() + 1;
+    let f = |k: &str| port[k].as_f64().unwrap();
+    format!(
+        "{}[hydraulic]\nreservoir_diameter_m = {:?}\nport_diameter_m = {:?}\nport_length_m = {:?}\ndensity_kg_m3 = {:?}\n{}",
+        &model[..start],
+        f("reservoir_diameter_m"),
+        f("port_diameter_m"),
+        f("port_length_m"),
+        f("density_kg_m3"),
+        &model[end..]
+    )
+}
+
+#[test]
+fn a_table_of_another_port_is_refused_unless_the_user_says_which_port_wins() {
+    let dir = scratch("port-from");
+    let table = designer_sweep(&dir, 3);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(table.with_file_name("damping.json")).unwrap(),
+    )
+    .unwrap();
+    let port = &json["port"]["hydraulic"];
+    let f = |k: &str| port[k].as_f64().unwrap();
+    // m_B = rho pi d^2 / 4 L_eq and R/r = (D/d)^2 of the recorded port, against the screen
+    // model's [hydraulic] (the seed port: 1000 kg/m^3, d 0.022 m, L 0.205 m, D 0.160 m).
+    let table_mass = f("density_kg_m3") * std::f64::consts::PI / 4.0
+        * f("port_diameter_m").powi(2)
+        * f("port_length_m");
+    let model_mass = 1000.0 * std::f64::consts::PI / 4.0 * 0.022f64.powi(2) * 0.205;
+    assert!(
+        common::rel(table_mass, model_mass).abs() > 0.01,
+        "premise: the designer port is not the seed's ({table_mass} kg)"
+    );
+    let model = case_text("screen-absorber.toml");
+    let run = |tag: &str, model: &str, extra: &[&str]| {
+        let sub = dir.join(tag);
+        std::fs::create_dir_all(&sub).unwrap();
+        let path = sub.join("model.toml");
+        std::fs::write(&path, model).unwrap();
+        let mut cmd = Command::new(BIN);
+        cmd.args(["frf", path.to_str().unwrap(), "--damping"])
+            .arg(&table)
+            .args(["--out", sub.join("out").to_str().unwrap()])
+            .args(extra);
+        let o = cmd.output().unwrap();
+        let summary: serde_json::Value = std::fs::read_to_string(sub.join("out/summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or(serde_json::Value::Null);
+        let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+        (o.status.code(), text(&o.stdout), text(&o.stderr), summary)
+    };
+    // Unsaid: refused, naming both ports' masses and the flag.
+    let (code, _, err, _) = run("refused", &model, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    for needle in [
+        format!("{table_mass:.5} kg"),
+        format!("{model_mass:.5} kg"),
+        "--port-from".to_string(),
+    ] {
+        assert!(err.contains(&needle), "{needle} in: {err}");
+    }
+    // The isolation frequency a model file of either port gives, without any table.
+    let own_fa = |tag: &str, text: &str| {
+        let (code, err, s) = frf(&dir.join(tag), text, None);
+        assert_eq!(code, 0, "{err}");
+        s["isolation_frequency_hz"].as_f64().unwrap()
+    };
+    std::fs::create_dir_all(dir.join("model-port")).unwrap();
+    std::fs::create_dir_all(dir.join("table-port")).unwrap();
+    let model_fa = own_fa("model-port", &model);
+    let table_fa = own_fa("table-port", &with_hydraulic(&model, port));
+    assert!(
+        common::rel(model_fa, table_fa).abs() > 1e-3,
+        "premise: {model_fa} {table_fa}"
+    );
+    for (flag, fa, said) in [
+        ("table", table_fa, "rests on the port of"),
+        ("model", model_fa, "rests on the model file's port"),
+    ] {
+        let (code, out, err, s) = run(flag, &model, &["--port-from", flag]);
+        assert_eq!(code, Some(0), "{err}");
+        assert!(out.contains(said), "{out}");
+        let got = s["isolation_frequency_hz"].as_f64().unwrap();
+        assert!(
+            common::rel(got, fa).abs() < 1e-9,
+            "--port-from {flag}: {got} vs {fa}"
+        );
+    }
+    // A model file stating the recorded port needs no flag.
+    let (code, out, err, _) = run("same", &with_hydraulic(&model, port), &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("the one"), "{out}");
+}

@@ -23,6 +23,76 @@ pub struct Inputs<'a> {
     pub oscillation: Option<&'a Path>,
     /// Leave out unconverged rows of the table instead of refusing it.
     pub skip_unconverged: bool,
+    /// Which port wins when the CFD input records one and the model file states another
+    /// (`--port-from`); without it such a mismatch is refused.
+    pub port_from: Option<PortFrom>,
+}
+
+/// The port an FRF rests on when the CFD input and the model file disagree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PortFrom {
+    /// The port recorded beside the damping table (`damping.json`) or in the map.
+    Table,
+    /// The model file's `[hydraulic]` or `[model.absorber]`.
+    Model,
+}
+
+/// Relative difference in port fluid mass or area ratio beyond which two ports differ: model
+/// files round these figures to four or five significant digits (the screen model's 0.07793 kg).
+const PORT_MATCH_REL: f64 = 1e-3;
+
+/// Chooses the port of the FRF: refuses a model file whose lever differs from the port the CFD
+/// input recorded (`source`) unless `port_from` says which wins, and says which port it took.
+fn settle_port(
+    case: &mut FrfCase,
+    recorded: Option<&(HydraulicPort, String)>,
+    port_from: Option<PortFrom>,
+    key: &str,
+) -> anyhow::Result<()> {
+    let Some((table_port, source)) = recorded else {
+        return Ok(());
+    };
+    let table_lever = table_port.lever()?;
+    if case.port_from_inputs {
+        return Ok(());
+    }
+    let model_lever = *case.system()?.lever();
+    let differs = |a: f64, b: f64| (a / b - 1.0).abs() > PORT_MATCH_REL;
+    let mismatch = differs(model_lever.mass_kg, table_lever.mass_kg)
+        || differs(model_lever.ratio, table_lever.ratio);
+    let describe = |m: f64, q: f64| format!("m_B = {m:.5} kg, R/r = {q:.4}");
+    let model_says = describe(model_lever.mass_kg, model_lever.ratio);
+    let table_says = describe(table_lever.mass_kg, table_lever.ratio);
+    match (mismatch, port_from) {
+        (true, None) => Err(CaseError {
+            key: key.to_string(),
+            value: source.clone(),
+            allowed: format!(
+                "records a port ({table_says}: D = {} m, d = {} m, L_eq = {:.6} m) that differs from \
+                 the model file's ({model_says}); give --port-from table or --port-from model to \
+                 say which port the FRF rests on",
+                table_port.reservoir_diameter_m,
+                table_port.port_diameter_m,
+                table_port.port_length_m
+            ),
+        }
+        .into()),
+        (_, Some(PortFrom::Table)) => {
+            case.hydraulic = Some(*table_port);
+            crate::say!("the FRF rests on the port of {source} ({table_says})");
+            Ok(())
+        }
+        (true, Some(PortFrom::Model)) => {
+            crate::say!(
+                "the FRF rests on the model file's port ({model_says}), not on {source}'s ({table_says})"
+            );
+            Ok(())
+        }
+        (false, _) => {
+            crate::say!("the FRF rests on the model file's port ({model_says}), the one {source} records");
+            Ok(())
+        }
+    }
 }
 
 /// Loads a sweep's `damping.csv` as a port damper. A table with unconverged rows is refused,
@@ -351,7 +421,13 @@ pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> any
     // check_member verified the whole set, so the damping.json the port is read from below is
     // the table's own.
     let port = recorded_port(inputs)?;
-    let case = FrfCase::read_with_port(model, port.as_ref().map(|p| p.0))?;
+    let mut case = FrfCase::read_with_port(model, port.as_ref().map(|p| p.0))?;
+    let key = if damping.is_some() {
+        "--damping"
+    } else {
+        "--oscillation"
+    };
+    settle_port(&mut case, port.as_ref(), inputs.port_from, key)?;
     if let (Some((p, source)), true) = (&port, case.port_from_inputs) {
         crate::say!(
             "port from {source}: D = {} m, d = {} m, equivalent length {:.6} m, rho = {} kg/m^3: \
