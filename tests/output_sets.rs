@@ -188,6 +188,22 @@ fn a_sweep_set_is_complete_and_an_earlier_one_is_refused_or_replaced() {
         .map(|f| f["name"].as_str().unwrap().to_string())
         .collect();
     assert!(!names.contains(&"notes.txt".to_string()));
+
+    // --resume into the complete run of another case (another designer port) would keep none
+    // of its points and remove them all: refused as without it, naming the case and --force.
+    std::fs::remove_file(out.join("notes.txt")).unwrap();
+    let other = write_case(&dir, "other.toml", &sweep_case(4, 3, 8));
+    let before = std::fs::read(out.join("damping.csv")).unwrap();
+    let o = run(&["sweep", s(&other), "--quiet", "--resume", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    let theirs = manifest(&out)["case_name"].as_str().unwrap().to_string();
+    assert!(
+        e.contains(&theirs) && e.contains("--force") && e.contains("same case"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(out.join("damping.csv")).unwrap(), before);
+    assert_complete_set(&out, &seven);
 }
 
 /// A sweep of `case` into `out` running in the background, its output discarded.

@@ -238,9 +238,13 @@ impl RunSet {
         previous.extend(legacy.iter().map(|n| n.to_string()));
         previous.retain(|n| safe_name(n));
         let earlier = manifest.is_some() || !previous.is_empty();
-        // --resume continues a sweep; any other earlier run is refused as without it.
+        // --resume continues a sweep of the same case; any other earlier run is refused as
+        // without it (resuming would keep none of its points and remove them all).
+        let other_case = matches!(&manifest, Some(Ok(m)) if m.case_name != case_name);
         let existing = match (&manifest, existing) {
-            (Some(Ok(m)), Existing::Resume) if m.command != command => Existing::Refuse,
+            (Some(Ok(m)), Existing::Resume) if m.command != command || other_case => {
+                Existing::Refuse
+            }
             _ => existing,
         };
         if earlier && existing == Existing::Refuse {
@@ -263,6 +267,9 @@ impl RunSet {
                 hint: match &manifest {
                     Some(Ok(m)) if m.command != "sweep" && command == "sweep" => {
                         " (--resume continues only a sweep)"
+                    }
+                    Some(Ok(_)) if other_case && command == "sweep" => {
+                        " (--resume continues only a sweep of the same case)"
                     }
                     _ if command == "sweep" => " (or --resume to keep the points already solved)",
                     _ => "",
