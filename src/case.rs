@@ -551,6 +551,41 @@ impl Case {
             .kind
             .clone()
             .ok_or_else(|| missing("geometry.kind", "\"pipe\", \"port\" or \"profile\""))?;
+        let mouth = |end: &Option<RawEnd>| match end {
+            Some(RawEnd::Cone(c)) => c.mouth_diameter,
+            _ => None,
+        };
+        let diameters: Vec<(&str, f64)> = [
+            ("geometry.diameter", g.diameter),
+            ("geometry.reservoir_diameter", g.reservoir_diameter),
+            ("geometry.port_diameter", g.port_diameter),
+            ("geometry.inlet.mouth_diameter", mouth(&g.inlet)),
+            ("geometry.outlet.mouth_diameter", mouth(&g.outlet)),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect();
+        let gaps: Vec<(&str, f64)> = [
+            ("geometry.upstream_length", g.upstream_length),
+            ("geometry.downstream_length", g.downstream_length),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect();
+        let lengths: Vec<(&str, f64)> = [
+            ("geometry.length", g.length),
+            ("geometry.port_length", g.port_length),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .chain(gaps.iter().copied())
+        .collect();
+        crate::dimensions::check_sizes(&crate::dimensions::Sizes {
+            diameters_m: &diameters,
+            lengths_m: &lengths,
+            gaps_m: &gaps,
+            reservoir_diameter_m: g.reservoir_diameter.or(g.diameter),
+        })?;
         let length = "a length in m > 0";
         let given: Vec<(&str, bool)> = vec![
             ("reservoir_diameter", g.reservoir_diameter.is_some()),
@@ -670,6 +705,21 @@ impl Case {
         let flow = flow_spec(raw.flow, kind, inlet_d)?;
         validate_solver(&raw.solver)?;
         let port_d = 2.0 * outline.r_min();
+        let fastest = flow
+            .velocity
+            .map(|v| ("flow.velocity", v))
+            .into_iter()
+            .chain(flow.velocities.iter().map(|&v| ("flow.velocities", v)))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        if let Some((key, v)) = fastest {
+            crate::dimensions::check_port_flow(&crate::dimensions::PortFlow {
+                velocity: (key, v.abs()),
+                reservoir_diameter_m: inlet_d,
+                port_diameter_m: port_d,
+                density_kg_m3: density,
+                viscosity_pa_s: viscosity,
+            })?;
+        }
         Ok(Case {
             name,
             fluid: Fluid {

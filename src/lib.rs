@@ -24,6 +24,7 @@ macro_rules! say_inline {
 pub mod case;
 pub mod cases;
 pub mod commands;
+pub mod dimensions;
 pub mod estimate;
 pub mod frf_case;
 pub mod oscillation;

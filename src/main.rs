@@ -15,6 +15,10 @@ use portdamp::output::run_set::Existing;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Solve a case whose sizes or port Reynolds number lie far outside what portdamp is
+    /// validated for (without it such a case is refused as a likely unit slip).
+    #[arg(long, global = true)]
+    accept_dimensions: bool,
 }
 
 #[derive(Subcommand)]
@@ -284,6 +288,7 @@ fn main() -> ExitCode {
         std::process::exit(130);
     });
     let cli = Cli::parse();
+    portdamp::dimensions::accept_implausible(cli.accept_dimensions);
     let result = match cli.command {
         Command::Solve {
             case,

@@ -380,3 +380,109 @@ fn a_battery_of_an_unknown_model_or_a_bad_y_plus_is_refused_naming_the_flag() {
         assert!(!out.join("battery.json").exists());
     }
 }
+
+#[test]
+fn a_case_in_millimetres_is_refused_as_a_unit_slip_unless_accepted() {
+    use portdamp::validate::battery::{self, Point};
+    let ports = battery::designer_ports(battery::SEED, battery::PORTS);
+    // Ordinary ports: every point of the designer battery passes.
+    for p in battery::points(&ports) {
+        let text = ports[p.port].case_toml(&p);
+        if let Err(e) = portdamp::case::Case::from_toml(&text) {
+            panic!("{}: {e:#}", ports[p.port].name);
+        }
+    }
+    let run = |tag: &str, text: &str, extra: &[&str]| {
+        let dir = scratch(tag);
+        let case = dir.join("case.toml");
+        std::fs::write(&case, text).unwrap();
+        let o = Command::new(BIN)
+            .args(["mesh", case.to_str().unwrap(), "--out"])
+            .arg(dir.join("out"))
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let scaled = |text: &str, keys: &[&str], by: f64| {
+        let mut t = toml::Value::Table(text.parse().unwrap());
+        for path in keys {
+            let mut v = &mut t;
+            for part in path.split('.') {
+                v = v.get_mut(part).unwrap();
+            }
+            *v = toml::Value::Float(v.as_float().unwrap() * by);
+        }
+        toml::to_string(&t).unwrap()
+    };
+    let lengths = [
+        "geometry.reservoir_diameter",
+        "geometry.port_diameter",
+        "geometry.port_length",
+        "geometry.upstream_length",
+        "geometry.downstream_length",
+    ];
+    for (i, port) in ports.iter().enumerate().take(4) {
+        let text = port.case_toml(&Point::laminar_closed(i));
+        let mut lengths = lengths.to_vec();
+        for end in ["inlet", "outlet"] {
+            if text.contains(&format!("{end} = {{ cone_half_angle_deg")) {
+                lengths.push(if end == "inlet" {
+                    "geometry.inlet.mouth_diameter"
+                } else {
+                    "geometry.outlet.mouth_diameter"
+                });
+            }
+        }
+        let lengths = &lengths[..];
+        // Every length in millimetres: the sleeve, the first key checked, is named.
+        let (code, err) = run(&format!("mm-{i}"), &scaled(&text, lengths, 1e3), &[]);
+        assert_eq!(code, Some(2), "{err}");
+        for needle in [
+            "geometry.reservoir_diameter",
+            "millimetres",
+            "--accept-dimensions",
+        ] {
+            assert!(err.contains(needle), "{needle}: {err}");
+        }
+        // One length in millimetres: that key.
+        let (code, err) = run(
+            &format!("mm-l-{i}"),
+            &scaled(&text, &["geometry.port_length"], 1e3),
+            &[],
+        );
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("geometry.port_length"), "{err}");
+        // Accepted: meshed as given.
+        let (code, err) = run(
+            &format!("mm-ok-{i}"),
+            &scaled(&text, lengths, 1e3),
+            &["--accept-dimensions"],
+        );
+        assert_eq!(code, Some(0), "{err}");
+    }
+    // A velocity in mm/s on a turbulent port (one slow enough that 1000 times it is still
+    // within flow.velocity's own range): Re_port 1000 times its own, named by its key.
+    let turbulent = |i: usize| {
+        battery::points(&ports)
+            .into_iter()
+            .find(|p| p.port == i && p.model == battery::BatteryModel::Rans)
+            .unwrap()
+    };
+    let (port, point) = ports
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p, turbulent(i)))
+        .find(|(p, pt)| p.reynolds_turbulent > 2e4 && p.velocity(pt).abs() < 0.1)
+        .expect("premise: a designer port above Re_port 2e4 below 0.1 m/s");
+    let text = scaled(&port.case_toml(&point), &["flow.velocity"], 1e3);
+    let (code, err) = run("mm-s", &text, &[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("flow.velocity") && err.contains("Reynolds"),
+        "{err}"
+    );
+}
