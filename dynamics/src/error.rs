@@ -296,8 +296,8 @@ pub enum DampingTableError {
     },
     /// A non-zero velocity outside the physical range.
     #[error(
-        "damping table row {row}: velocity_m_s = {velocity_m_s:e} must be 0 or of magnitude in \
-         [{min:e}, {max:e}] m/s"
+        "damping table row {row}: velocity_m_s = {velocity_m_s:e} must be of magnitude in \
+         [{min:e}, {max:e}] m/s (a row at rest has no damping F / v; F(0) = 0 is implied)"
     )]
     Speed {
         /// 1-based data row.

@@ -263,6 +263,16 @@ fn tables_no_port_could_give_are_refused() {
             "{v}"
         );
     }
+    // A row at rest: no steady solve gives one, F / v is undefined, and its force would shift
+    // the origin of both branches (F(0) = 0 with no flow).
+    let header = csv_of(quadratic(300.0), &[0.05, 0.1], &[]);
+    let at_rest = format!("{}\n0,0,0,0,1.5,0,true\n", header.trim_end());
+    let e = DampingTable::from_csv(&at_rest).unwrap_err();
+    assert!(
+        matches!(e, DampingTableError::Speed { row: 3, velocity_m_s, .. } if velocity_m_s == 0.0),
+        "{e}"
+    );
+    assert!(e.to_string().contains("row 3"), "{e}");
     // A table whose rows all come from unconverged solves says so, not "too few rows".
     let unconverged = csv_of(quadratic(300.0), &[0.05, 0.1], &[false, false]);
     assert_eq!(

@@ -6,7 +6,8 @@
 //! ([`DampingTable::from_csv_skipping_unconverged`]).
 //!
 //! For the interpolation the table is split into a forward branch (`v > 0`: `(v, F)`) and a reverse
-//! branch (`v < 0`: `(|v|, -F)`), each starting at `F(0)` (the `v = 0` row if present, else 0). A
+//! branch (`v < 0`: `(|v|, -F)`), each starting at `F(0) = 0` (no flow, no force; a row at
+//! `v = 0` is refused: it has no damping `F / v` and no steady solve gives one). A
 //! table with only one sign of velocity is taken as odd, `F(-v) = -F(v)`, and both branches are
 //! the same.
 
@@ -194,7 +195,7 @@ fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
         }
     }
     let v = r.velocity_m_s;
-    if v != 0.0 && !(MIN_SPEED_M_S..=MAX_SPEED_M_S).contains(&v.abs()) {
+    if !(MIN_SPEED_M_S..=MAX_SPEED_M_S).contains(&v.abs()) {
         return Err(DampingTableError::Speed {
             row,
             velocity_m_s: v,
@@ -202,7 +203,7 @@ fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
             max: MAX_SPEED_M_S,
         });
     }
-    if v != 0.0 && (r.force_z_n * v < 0.0 || r.damping_n_s_m < 0.0) {
+    if r.force_z_n * v < 0.0 || r.damping_n_s_m < 0.0 {
         return Err(DampingTableError::NegativeDamping {
             row,
             velocity_m_s: v,
@@ -221,10 +222,6 @@ fn check_row(row: usize, r: &DampingRow) -> Result<(), DampingTableError> {
 
 /// The branch of sign `sign` (+1 forward, -1 reverse) of velocity-sorted rows.
 fn branch(sorted: &[DampingRow], sign: f64) -> Branch {
-    let origin = sorted
-        .iter()
-        .find(|r| r.velocity_m_s == 0.0)
-        .map_or(0.0, |r| sign * r.force_z_n);
     let mut pts: Vec<(f64, f64, f64)> = sorted
         .iter()
         .filter(|r| sign * r.velocity_m_s > 0.0)
@@ -232,7 +229,7 @@ fn branch(sorted: &[DampingRow], sign: f64) -> Branch {
         .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut speed_m_s = vec![0.0];
-    let mut force_n = vec![origin];
+    let mut force_n = vec![0.0];
     speed_m_s.extend(pts.iter().map(|p| p.0));
     force_n.extend(pts.iter().map(|p| p.1));
     Branch {
