@@ -486,3 +486,37 @@ fn a_case_in_millimetres_is_refused_as_a_unit_slip_unless_accepted() {
         "{err}"
     );
 }
+
+#[test]
+fn a_model_outside_its_flow_regime_is_warned_of() {
+    use portdamp::validate::battery::{self, Point};
+    let ports = battery::designer_ports(battery::SEED, battery::PORTS);
+    let (i, port) = (1, &ports[1]);
+    let point = Point::laminar_closed(i);
+    let re = port.reynolds_laminar;
+    assert!(re < 2000.0, "premise: a laminar point ({re})");
+    let case = |model: &str, re_port: f64| {
+        let mut t: toml::Table = port.case_toml(&point).parse().unwrap();
+        let flow = t["flow"].as_table_mut().unwrap();
+        let v = flow["velocity"].as_float().unwrap() * re_port / re;
+        flow.insert("velocity".into(), toml::Value::Float(v));
+        flow.insert("model".into(), toml::Value::String(model.into()));
+        toml::to_string(&t).unwrap() + "[mesh]\nradial_cells = 6\n"
+    };
+    // Reynolds: pipe flow is laminar below about 2000 and not above about 2300.
+    for (tag, model, re_port, warned) in [
+        ("lam-own", "laminar", re, None),
+        ("lam-3000", "laminar", 3000.0, Some("not laminar above")),
+        ("ke-low", "k-epsilon", re, Some("laminar below")),
+    ] {
+        let (code, err, _) = solve(tag, &case(model, re_port));
+        assert_eq!(code, 0, "{tag}: {err}");
+        match warned {
+            Some(needle) => assert!(
+                err.contains(needle) && err.contains(&format!("Re_port {re_port:.0}")),
+                "{tag}: {err}"
+            ),
+            None => assert!(!err.contains("Re_port"), "{tag}: {err}"),
+        }
+    }
+}

@@ -134,6 +134,33 @@ pub fn cavitation_advice(case: &Case, s: &Summary) -> Option<String> {
     })
 }
 
+/// Port Reynolds number above which pipe flow is no longer laminar (Reynolds' 2300, the lower
+/// end of the transition range 2300-4000; White, Fluid Mechanics, sec. 6.1).
+pub const LAMINAR_RE_MAX: f64 = 2300.0;
+/// Port Reynolds number below which pipe flow stays laminar and a RANS model, calibrated on
+/// fully turbulent flows, does not hold (White, sec. 6.1: laminar below about 2000).
+pub const RANS_RE_MIN: f64 = 2000.0;
+
+/// A warning when the case's flow model is outside its regime at this point: laminar above
+/// Re_port 2300, a RANS model below Re_port 2000.
+pub fn regime_advice(case: &Case, s: &Summary) -> Option<String> {
+    let re = s.reynolds_port;
+    match case.flow.model.turbulence() {
+        None if re > LAMINAR_RE_MAX => Some(format!(
+            "the laminar model at Re_port {re:.0}: pipe flow is not laminar above about \
+             {LAMINAR_RE_MAX} (transition 2300-4000), so this answer does not hold; set flow.model \
+             to a RANS model (\"k-omega-sst\")"
+        )),
+        Some(m) if re < RANS_RE_MIN => Some(format!(
+            "the {} model at Re_port {re:.0}: pipe flow is laminar below about {RANS_RE_MIN}, \
+             where a RANS model calibrated on fully turbulent flows does not hold; set flow.model \
+             = \"laminar\"",
+            m.name
+        )),
+        _ => None,
+    }
+}
+
 /// A warning, naming `mesh.first_cell_yplus`, when the first-cell y+ on the port bore lies
 /// outside the range the turbulence model's wall treatment is valid in.
 pub fn yplus_advice(case: &Case, s: &Summary) -> Option<String> {
@@ -182,6 +209,9 @@ pub fn run(
     let set = RunSet::open(out, "solve", &case.name, text.as_bytes(), existing)?;
     let solved = solve_case(&case, velocity, set.dir(), quiet)?;
     set.finish()?;
+    if let Some(advice) = regime_advice(&case, &solved.summary) {
+        eprintln!("warning: {advice}");
+    }
     if let Some(advice) = yplus_advice(&case, &solved.summary) {
         eprintln!("warning: {advice}");
     }

@@ -850,6 +850,9 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
         if let Some(advice) = crate::commands::solve::cavitation_advice(case, p) {
             eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
         }
+        if let Some(advice) = crate::commands::solve::regime_advice(case, p) {
+            eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
+        }
         if let Some(advice) = yplus_advice(case, p) {
             eprintln!("warning: v = {} m/s: {advice}", p.velocity_m_s);
         }
