@@ -13,9 +13,10 @@ use thiserror::Error;
 /// A case-file value that cannot be used. Exit code 2.
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error(
-    "{key} = {}: {}",
+    "{} = {}: {}",
+    shortened(key),
     shortened(value),
-    dynamics::error::compact_numbers(allowed)
+    shortened_words(&dynamics::error::compact_numbers(allowed))
 )]
 pub struct CaseError {
     /// Dotted key, e.g. `flow.velocity`.
@@ -25,6 +26,15 @@ pub struct CaseError {
     /// What is allowed.
     pub allowed: String,
 }
+
+/// Inlet turbulence intensity u'/U: fully developed pipe flow has 0.16 Re^(-1/8) (Russo & Basse
+/// 2016), 2.2 % even at Re 1e7, so below 0.1 % is no real inlet; 5e-324 gives k = 0 and a NaN.
+const TURBULENCE_INTENSITY_RANGE: [f64; 2] = [1e-3, 1.0];
+
+/// Smallest inlet turbulence length scale, m: Kolmogorov's (nu^3 / eps)^(1/4) with
+/// eps ~ U^3 / d is about 6 um in the seed port at 2.6 m/s, so no eddy is smaller than 1 um;
+/// 5e-324 m makes epsilon overflow and the solve end in a NaN.
+const MIN_TURBULENCE_LENGTH_SCALE_M: f64 = 1e-6;
 
 /// Longest case name, characters: it titles every plot.
 const MAX_NAME_CHARS: usize = 100;
@@ -42,6 +52,21 @@ fn shortened(value: &str) -> String {
     }
     let head: String = value.chars().take(MAX_QUOTED_CHARS / 2).collect();
     format!("{head}... ({n} characters)")
+}
+
+/// `text` with every word longer than a quoted value shortened as [`shortened`] does: parsers
+/// quote the offending key or variant inside their own messages.
+fn shortened_words(text: &str) -> String {
+    text.split(' ')
+        .map(|w| {
+            if w.chars().count() > MAX_QUOTED_CHARS {
+                shortened(w)
+            } else {
+                w.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 pub(crate) fn bad(key: &str, value: impl std::fmt::Display, allowed: &str) -> CaseError {
@@ -878,22 +903,22 @@ fn flow_spec(
         ));
     }
     let turbulence_intensity = f.turbulence_intensity.unwrap_or(0.05);
-    if !(turbulence_intensity.is_finite()
-        && turbulence_intensity > 0.0
-        && turbulence_intensity <= 1.0)
-    {
+    let [lo, hi] = TURBULENCE_INTENSITY_RANGE;
+    if !(turbulence_intensity.is_finite() && (lo..=hi).contains(&turbulence_intensity)) {
         return Err(bad(
             "flow.turbulence_intensity",
             turbulence_intensity,
-            "must lie in (0, 1] (a fraction: 0.05 is 5 %)",
+            &format!("must lie in [{lo}, {hi}] (a fraction: 0.05 is 5 %)"),
         ));
     }
     let turbulence_length_scale_m = f.turbulence_length_scale.unwrap_or(0.07 * inlet_diameter_m);
-    if !(turbulence_length_scale_m.is_finite() && turbulence_length_scale_m > 0.0) {
+    if !(turbulence_length_scale_m.is_finite()
+        && turbulence_length_scale_m >= MIN_TURBULENCE_LENGTH_SCALE_M)
+    {
         return Err(bad(
             "flow.turbulence_length_scale",
             turbulence_length_scale_m,
-            "must be a length in m > 0",
+            &format!("must be a length in m >= {MIN_TURBULENCE_LENGTH_SCALE_M:e}"),
         ));
     }
     Ok(FlowSpec {

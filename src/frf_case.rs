@@ -64,6 +64,16 @@ fn invalid_section(key: &str, e: impl std::fmt::Display) -> CaseError {
     crate::case::bad(key, "(invalid)", &e.to_string().trim().replace('\n', " "))
 }
 
+/// `[model.absorber]` of a point mass `m_B` on a lever `R/r` (no moment of inertia).
+fn lever_table(mass_kg: f64, ratio: f64) -> toml::Value {
+    let mut a = toml::Table::new();
+    a.insert("mass_kg".into(), toml::Value::Float(mass_kg));
+    a.insert("inertia_kg_m2".into(), toml::Value::Float(0.0));
+    a.insert("ratio".into(), toml::Value::Float(ratio));
+    a.insert("r_m".into(), toml::Value::Float(1.0));
+    toml::Value::Table(a)
+}
+
 impl FrfCase {
     /// Reads a model file; relative spring paths resolve against its directory.
     pub fn read(path: &Path) -> anyhow::Result<FrfCase> {
@@ -124,16 +134,6 @@ impl FrfCase {
         );
         let port_from_inputs = hydraulic.is_none() && !has_absorber && port.is_some();
         let hydraulic = if port_from_inputs { port } else { hydraulic };
-        if hydraulic.is_none() && !has_absorber && value.contains_key("model") {
-            return Err(CaseError {
-                key: "model.absorber".to_string(),
-                value: "(missing)".to_string(),
-                allowed: "give [hydraulic] (the port: D, d, L, rho) or [model.absorber] (m_B, I_G, R/r, r), \
-                          or --damping DIR/damping.csv of a sweep, whose damping.json records the port"
-                    .to_string(),
-            }
-            .into());
-        }
         let spring: Option<SpringSection> = take(&mut value, "spring")
             .map(|v| v.try_into().map_err(|e| invalid_section("[spring]", e)))
             .transpose()?;
@@ -145,16 +145,33 @@ impl FrfCase {
             .map(|v| v.try_into().map_err(|e| invalid_section("[plot]", e)))
             .transpose()?
             .unwrap_or_default();
+        if hydraulic.is_none() && !has_absorber && value.contains_key("model") {
+            // Every other mistake of the file first: a lever stands in for the missing port, so
+            // that an unknown key beside it is not hidden behind the port's absence.
+            let mut probe = value.clone();
+            if let Some(toml::Value::Table(m)) = probe.get_mut("model") {
+                m.insert("absorber".into(), lever_table(1.0, 2.0));
+            }
+            toml::Value::Table(probe)
+                .try_into::<ModelFile>()
+                .map_err(|e| invalid_section("model file", e))?;
+            return Err(CaseError {
+                key: "model.absorber".to_string(),
+                value: "(missing)".to_string(),
+                allowed: "give [hydraulic] (the port: D, d, L, rho) or [model.absorber] (m_B, I_G, R/r, r), \
+                          or --damping DIR/damping.csv of a sweep, whose damping.json records the port"
+                    .to_string(),
+            }
+            .into());
+        }
         // With [hydraulic], [model.absorber] may be left out: it is the lever the port implies.
         if let (Some(h), Some(toml::Value::Table(m))) = (&hydraulic, value.get_mut("model")) {
             if !m.contains_key("absorber") {
                 h.validate()?;
-                let mut a = toml::Table::new();
-                a.insert("mass_kg".into(), toml::Value::Float(h.port_fluid_mass_kg()));
-                a.insert("inertia_kg_m2".into(), toml::Value::Float(0.0));
-                a.insert("ratio".into(), toml::Value::Float(h.area_ratio()));
-                a.insert("r_m".into(), toml::Value::Float(1.0));
-                m.insert("absorber".into(), toml::Value::Table(a));
+                m.insert(
+                    "absorber".into(),
+                    lever_table(h.port_fluid_mass_kg(), h.area_ratio()),
+                );
             }
         }
         let model: ModelFile = toml::Value::Table(value)

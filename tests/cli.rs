@@ -520,3 +520,57 @@ fn a_model_outside_its_flow_regime_is_warned_of() {
         }
     }
 }
+
+#[test]
+fn messages_name_the_key_at_fault_and_quote_long_values_short() {
+    let base = seed("seed-sudden.toml").replace("model = \"k-omega-sst\"", "model = \"k-epsilon\"");
+    // An inlet without turbulence (k = 0 in floating point) is refused by its key, not left to
+    // end in a NaN.
+    for (tag, from, to, needle) in [
+        (
+            "intensity",
+            "turbulence_intensity = 0.05",
+            "turbulence_intensity = 5e-324",
+            "flow.turbulence_intensity",
+        ),
+        (
+            "length-scale",
+            "turbulence_intensity = 0.05",
+            "turbulence_intensity = 0.05\nturbulence_length_scale = 5e-324",
+            "flow.turbulence_length_scale",
+        ),
+        (
+            "far-gap",
+            "upstream_length = 0.0027",
+            "upstream_length = 1000.0",
+            "geometry.upstream_length = 1000",
+        ),
+    ] {
+        assert!(base.contains(from), "premise: {from}");
+        expect_bad_input(tag, &base.replacen(from, to, 1), needle);
+    }
+    // A 100 000-character key is quoted by its start and its length.
+    let long = format!("{base}\n[mesh]\nfoo{} = 1\n", "o".repeat(100_000));
+    let (code, err, _) = solve("long-key", &long);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.len() < 1000 && err.contains("characters)"),
+        "{} bytes",
+        err.len()
+    );
+    // `sweep --verify R` names its own flag.
+    let dir = scratch("verify-flag");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, &base).unwrap();
+    let o = Command::new(BIN)
+        .args(["sweep", case.to_str().unwrap(), "--verify", "1.2", "--out"])
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--verify = 1.2") && !err.contains("--ratio"),
+        "{err}"
+    );
+}

@@ -138,6 +138,21 @@ fn bad_model_input_exits_2() {
             format!("{b3}\n[sprung]\ntable = 1\n"),
             "sprung = (given): is not a table of a model file",
         ),
+        (
+            // A model without its port and with a misspelt key: the key is named, not hidden
+            // behind the port's absence.
+            "no port and a typo",
+            {
+                let screen = case_text("screen-absorber.toml");
+                let (a, b) = (
+                    screen.find("\n[model.absorber]").unwrap(),
+                    screen.find("\n[spring]").unwrap(),
+                );
+                format!("{}{}", &screen[..a], &screen[b..])
+                    .replace("dof = 3", "dof = 3\nmases_kg = [1.0]")
+            },
+            "unknown field `mases_kg`",
+        ),
     ];
     for (tag, text, needle) in &cases {
         let (code, err, _) = frf(&dir, text, None);

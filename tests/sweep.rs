@@ -186,7 +186,7 @@ fn bad_sweep_input_exits_2() {
                 "turbulence_intensity = 0.05",
                 "turbulence_intensity = -0.05",
             ),
-            "flow.turbulence_intensity = -0.05: must lie in (0, 1]",
+            "flow.turbulence_intensity = -0.05: must lie in [0.001, 1]",
         ),
         (
             "model",

@@ -498,7 +498,7 @@ pub fn verify_points(
     points: &[Summary],
     ratio: f64,
 ) -> anyhow::Result<Vec<Option<solver::verification::Verification>>> {
-    let family = verify::mesh_family(case, ratio)?;
+    let family = verify::mesh_family(case, ratio).map_err(named_verify)?;
     let jobs: Vec<(usize, usize)> = (0..points.len())
         .filter(|&i| points[i].converged)
         .flat_map(|i| [(i, 0), (i, 1), (i, 2)])
@@ -526,7 +526,12 @@ pub fn verify_points(
         .map(|(p, m)| match m {
             [Some(a), Some(b), Some(c)] => {
                 let v = p.velocity_m_s;
-                let r = verify::report(&family, &[a, b, c], v, ratio)?;
+                let r = verify::report(&family, &[a, b, c], v, ratio).map_err(|e| match e
+                    .downcast::<CaseError>()
+                {
+                    Ok(e) => named_verify(e).into(),
+                    Err(e) => e,
+                })?;
                 Ok(r.quantities.get("damping_n_s_m").cloned())
             }
             _ => Ok(None),
@@ -603,13 +608,25 @@ fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
         .collect()
 }
 
+/// `verify`'s ratio errors as `sweep` names the ratio: `--verify`, not `--ratio`.
+fn named_verify(e: CaseError) -> CaseError {
+    if e.key == "--ratio" {
+        CaseError {
+            key: "--verify".to_string(),
+            ..e
+        }
+    } else {
+        e
+    }
+}
+
 /// The `sweep` subcommand; with `verify = Some(ratio)` every point's c is verified on two
 /// coarser meshes (`verify`'s family) and its GCI goes into `damping.json`.
 pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Result<()> {
     let text = read_case_text(case_path)?;
     let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     if let Some(ratio) = options.verify {
-        verify::mesh_family(&case, ratio)?;
+        verify::mesh_family(&case, ratio).map_err(named_verify)?;
     }
     let spread_case = match &options.spread {
         Some(model) => Some(Case::with_model(&text, model, "--spread")?),
