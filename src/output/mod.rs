@@ -29,6 +29,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         .file_name()
         .with_context(|| format!("output path {} has no file name", path.display()))?
         .to_string_lossy();
+    run_set::record_intent(path);
     let tmp = dir.join(format!(
         ".{name}.tmp-{}-{}",
         std::process::id(),

@@ -128,6 +128,8 @@ struct Registry {
     id: u64,
     dir: PathBuf,
     files: BTreeSet<String>,
+    /// Every name the journal holds: the files written and those being written.
+    journaled: BTreeSet<String>,
     journal: File,
 }
 
@@ -301,6 +303,7 @@ impl RunSet {
             id,
             dir: canonical.clone(),
             files: BTreeSet::new(),
+            journaled: BTreeSet::new(),
             journal,
         });
         Ok(RunSet {
@@ -327,7 +330,7 @@ impl RunSet {
     /// Keeps an earlier run's file `name` as a file of this run (`--resume`), untouched.
     pub fn adopt(&self, name: &str) {
         let path = self.dir.join(name);
-        record_in(&path, Some(self.id));
+        record_in(&path, Some(self.id), Record::Written);
     }
 
     /// Writes the manifest: removes the earlier run's files this run did not write or adopt,
@@ -388,7 +391,7 @@ pub fn abandon_open_sets() {
     // try_lock: the interrupted thread may hold the registry; its folders are cleaned next run.
     if let Ok(open) = OPEN.try_lock() {
         for r in open.iter() {
-            remove_temporaries(&r.dir, &r.files);
+            remove_temporaries(&r.dir, &r.journaled);
         }
     }
 }
@@ -396,10 +399,25 @@ pub fn abandon_open_sets() {
 /// Records a file just written at `path` in every open set whose folder holds it (or only in
 /// set `only`), in memory and in the set's journal.
 pub(crate) fn record(path: &Path) {
-    record_in(path, None);
+    record_in(path, None, Record::Written);
 }
 
-fn record_in(path: &Path, only: Option<u64>) {
+/// Journals `path` before its temporary is created, so that a run killed while writing it
+/// leaves a journal naming its folder, where the next run looks for the temporary.
+pub(crate) fn record_intent(path: &Path) {
+    record_in(path, None, Record::Intent);
+}
+
+/// What [`record_in`] records.
+#[derive(Clone, Copy, PartialEq)]
+enum Record {
+    /// A file about to be written: journaled only.
+    Intent,
+    /// A file of the set.
+    Written,
+}
+
+fn record_in(path: &Path, only: Option<u64>, what: Record) {
     let (Some(parent), Some(name)) = (path.parent(), path.file_name()) else {
         return;
     };
@@ -425,7 +443,10 @@ fn record_in(path: &Path, only: Option<u64>) {
         if rel == JOURNAL || rel == LOCK {
             continue;
         }
-        if r.files.insert(rel.clone()) {
+        if what == Record::Written {
+            r.files.insert(rel.clone());
+        }
+        if r.journaled.insert(rel.clone()) {
             // The journal is a crash record: a failed append only loses the clean-up of this
             // file after a kill, never a result.
             let _ = writeln!(r.journal, "{rel}");
@@ -608,4 +629,33 @@ pub fn refuse_input_inside(out: &Path, key: &str, input: &Path) -> Result<(), Ou
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_being_written_in_a_new_sub_folder_is_cleaned_up_after_a_kill() {
+        let dir =
+            std::env::temp_dir().join(format!("portdamp-runset-{}-intent", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let set = RunSet::open(&dir, "oscillate", "t", b"case", Existing::Refuse).unwrap();
+        // write_atomic journals the file after creating its folder, before its temporary.
+        let sub = dir.canonicalize().unwrap().join("points/f40");
+        std::fs::create_dir_all(&sub).unwrap();
+        record_intent(&sub.join("history.csv"));
+        let journal = std::fs::read_to_string(dir.join(JOURNAL)).unwrap();
+        assert!(
+            journal.lines().any(|l| l == "points/f40/history.csv"),
+            "{journal}"
+        );
+        // Killed (kill -9) with the temporary half written: the next run's opening removes it.
+        let tmp = sub.join(".history.csv.tmp-1-1");
+        std::fs::write(&tmp, "half").unwrap();
+        drop(set);
+        let _again = RunSet::open(&dir, "oscillate", "t", b"case", Existing::Replace).unwrap();
+        assert!(!tmp.exists(), "the temporary survived");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
