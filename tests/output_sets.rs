@@ -739,3 +739,58 @@ fn the_default_job_keeps_its_sub_folders_locked_until_it_ends() {
     let m = manifest(&out.join("sudden"));
     assert_eq!(m["case_name"], "sudden");
 }
+
+#[test]
+fn force_removes_only_listed_files_and_an_out_holding_the_input_is_refused() {
+    let dir = common::scratch("sets", "own-files");
+    let case = write_case(&dir, "case.toml", &sweep_case(2, 3, 8));
+    // A user's own table and notes, no manifest or journal: not a run's to remove.
+    let mine = dir.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("damping.csv"), "my table").unwrap();
+    std::fs::write(mine.join("report.md"), "my notes").unwrap();
+    let o = run(&["sweep", s(&case), "--quiet", "--force", "--out", s(&mine)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("damping.csv, report.md")
+            && stderr(&o).contains("no portdamp manifest"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(mine.join("damping.csv")).unwrap(),
+        "my table"
+    );
+    assert_eq!(
+        std::fs::read_to_string(mine.join("report.md")).unwrap(),
+        "my notes"
+    );
+    // The case's own folder as --out, named through a symbolic link, and a model's folder.
+    let c = dir.join("c");
+    std::fs::create_dir_all(&c).unwrap();
+    let inside = write_case(&c, "case.toml", &sweep_case(2, 3, 8));
+    let link = dir.join("link");
+    std::os::unix::fs::symlink(&c, &link).unwrap();
+    let o = run(&["mesh", s(&inside), "--out", s(&link)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds the input CASE"),
+        "{}",
+        stderr(&o)
+    );
+    let model = write_case(
+        &c,
+        "model.toml",
+        &std::fs::read_to_string(format!("{}/cases/fig-b3.toml", env!("CARGO_MANIFEST_DIR")))
+            .unwrap(),
+    );
+    let o = run(&["frf", s(&model), "--out", s(&c)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds the input MODEL"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(inside.is_file() && model.is_file());
+    assert!(!c.join("manifest.json").exists());
+}

@@ -412,6 +412,7 @@ pub fn print_summary(label: &str, s: &FrfSummary) {
 /// oscillating-flow map (`oscillation`), or the model's own linear damper.
 pub fn run(model: &Path, inputs: &Inputs, out: &Path, existing: Existing) -> anyhow::Result<()> {
     let (damping, oscillation) = (inputs.damping, inputs.oscillation);
+    run_set::refuse_input_inside(out, "MODEL", model)?;
     for (key, path) in [("--damping", damping), ("--oscillation", oscillation)] {
         if let Some(p) = path {
             run_set::refuse_input_inside(out, key, p)?;

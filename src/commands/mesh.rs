@@ -16,6 +16,7 @@ fn velocity_of(case: &crate::case::Case) -> Option<f64> {
 /// The `mesh` subcommand.
 pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<()> {
     let text = read_case_text(case_path)?;
+    crate::output::run_set::refuse_input_inside(out, "CASE", case_path)?;
     let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     // A mesh graded by y+ depends on the velocity: the case's own, or its sweep's first.
     let controls = match (case.first_cell_yplus, velocity_of(&case)) {

@@ -101,6 +101,7 @@ pub fn read_case(path: &Path, model: Option<&str>) -> anyhow::Result<Case> {
 /// The `oscillate` subcommand.
 pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
     let text = crate::commands::solve::read_case_text(case_path)?;
+    crate::output::run_set::refuse_input_inside(&o.out, "CASE", case_path)?;
     let case = read_case(case_path, o.model.as_deref())?;
     if let Some(table) = &o.table {
         crate::output::run_set::refuse_input_inside(&o.out, "--table", table)?;

@@ -203,6 +203,7 @@ pub fn run(
     existing: Existing,
 ) -> anyhow::Result<()> {
     let text = read_case_text(case_path)?;
+    crate::output::run_set::refuse_input_inside(out, "CASE", case_path)?;
     let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     case_velocity(&case, velocity)?;
     crate::estimate::announce(&case, 1)?;

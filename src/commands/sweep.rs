@@ -624,6 +624,7 @@ fn named_verify(e: CaseError) -> CaseError {
 /// coarser meshes (`verify`'s family) and its GCI goes into `damping.json`.
 pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Result<()> {
     let text = read_case_text(case_path)?;
+    crate::output::run_set::refuse_input_inside(out, "CASE", case_path)?;
     let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     if let Some(ratio) = options.verify {
         verify::mesh_family(&case, ratio).map_err(named_verify)?;

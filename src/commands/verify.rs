@@ -281,6 +281,7 @@ pub fn run(
     existing: Existing,
 ) -> anyhow::Result<()> {
     let text = crate::commands::solve::read_case_text(case_path)?;
+    crate::output::run_set::refuse_input_inside(out, "CASE", case_path)?;
     let case = Case::from_toml(&text).with_context(|| format!("in {}", case_path.display()))?;
     let v = crate::commands::solve::case_velocity(&case, velocity)?;
     mesh_family(&case, ratio)?;

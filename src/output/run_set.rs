@@ -67,10 +67,17 @@ pub enum OutputError {
         what: String,
         hint: &'static str,
     },
+    /// The folder holds files of a run's names that no manifest or journal lists.
+    #[error(
+        "--out = {dir}: holds {files}, which no portdamp manifest or journal lists (your own \
+         files, or a run from before manifests); --force removes only a listed run's files, so \
+         move them or give another --out"
+    )]
+    Unlisted { dir: String, files: String },
     /// The output folder holds one of the run's inputs.
     #[error(
-        "--out = {dir}: holds the input {key} = {input}, which this run would replace; give \
-         another --out"
+        "--out = {dir}: holds the input {key} = {input}; a run's folder holds only the run's own \
+         files (--force clears them), so give another --out"
     )]
     HoldsInput {
         dir: String,
@@ -225,19 +232,22 @@ impl RunSet {
         if let Some(Ok(m)) = &manifest {
             previous.extend(m.files.iter().map(|f| f.name.clone()));
         }
-        // A run of a portdamp before manifests left no list of its files: its known names count,
-        // but only where no manifest or journal says what the earlier run wrote (a user's own
-        // report.md beside a listed run is theirs).
-        let legacy: Vec<&str> = if manifest.is_none() && !has_journal {
-            LEGACY_NAMES
+        // Files with the names a run writes that no manifest or journal lists are not a run's to
+        // remove (a user's own damping.csv or report.md, or a run from before manifests):
+        // refused whatever `existing` says, since this run would write over them.
+        if manifest.is_none() && !has_journal {
+            let unlisted: Vec<&str> = LEGACY_NAMES
                 .iter()
                 .copied()
                 .filter(|n| canonical.join(n).is_file())
-                .collect()
-        } else {
-            Vec::new()
-        };
-        previous.extend(legacy.iter().map(|n| n.to_string()));
+                .collect();
+            if !unlisted.is_empty() {
+                return Err(OutputError::Unlisted {
+                    dir: shown(dir),
+                    files: unlisted.join(", "),
+                });
+            }
+        }
         previous.retain(|n| safe_name(n));
         let earlier = manifest.is_some() || !previous.is_empty();
         // --resume continues a sweep of the same case; any other earlier run is refused as
@@ -258,10 +268,9 @@ impl RunSet {
                     if m.complete { "complete" } else { "incomplete" }
                 ),
                 Some(Err(_)) => "an unreadable manifest.json".to_string(),
-                None if canonical.join(JOURNAL).exists() => {
-                    "an unfinished run: killed or failed before its manifest.json".to_string()
-                }
-                None => format!("files of a run without a manifest: {}", legacy.join(", ")),
+                // Without a manifest only a journal makes an earlier run (unlisted files are
+                // refused above).
+                None => "an unfinished run: killed or failed before its manifest.json".to_string(),
             };
             return Err(OutputError::EarlierRun {
                 dir: shown(dir),
