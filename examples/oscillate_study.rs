@@ -23,7 +23,11 @@ fn main() -> anyhow::Result<()> {
         },
     };
     let mut trace = Vec::new();
-    let r = portdamp::oscillation::oscillate(&case, &o, None, |r| trace.push(r.clone()))?;
+    let r = portdamp::oscillation::oscillate(&case, &o, None, |e| {
+        if let solver::periodic::PeriodicEvent::Iteration(r) = e {
+            trace.push(r.clone())
+        }
+    })?;
     if std::env::var("TRACE").is_ok() {
         for r in trace.iter().rev().take(45).rev() {
             println!("{r:?}");

@@ -156,6 +156,9 @@ pub struct OscillationSummary {
     /// vortices shed at the lips meeting those of the cycle before) scatter, and so by how much
     /// their c_eq is uncertain.
     pub cycle_energy_spread: Option<f64>,
+    /// The one verdict: the cycles repeated (`cycles_repeat`) and the last [`SPREAD_CYCLES`]
+    /// cycles' energy spreads no more than [`ENERGY_TOLERANCE`] (when that many ran).
+    pub periodic: bool,
     /// Energy the port force takes out of the relative motion per cycle (over `figure_cycles`), J.
     pub dissipated_energy_j: f64,
     /// Equivalent damping `E / (pi w X^2)`, N s/m.
@@ -300,7 +303,7 @@ pub fn oscillate(
     case: &Case,
     o: &Oscillation,
     table: Option<&DampingTable>,
-    observe: impl FnMut(&solver::Residuals),
+    observe: impl FnMut(solver::periodic::PeriodicEvent),
 ) -> anyhow::Result<Oscillated> {
     check(case, o)?;
     let start = Instant::now();
@@ -388,6 +391,8 @@ pub fn oscillate(
         figure_cycles: window,
         cycle_energy_change: solution.cycle_energy_change,
         cycle_energy_spread: energy_spread(&solution.cycle_energy_j),
+        periodic: solution.repeating
+            && energy_spread(&solution.cycle_energy_j).is_none_or(|d| d <= ENERGY_TOLERANCE),
         dissipated_energy_j: energy,
         c_eq_n_s_m: c_eq,
         force_mean_n: hf.mean,

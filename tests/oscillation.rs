@@ -466,3 +466,79 @@ fn a_thin_orifice_resistance_turns_nonlinear_where_measured() {
         "R departs by only {a:+.4} at V/sqrt(nu w) 9"
     );
 }
+
+#[test]
+fn oscillate_gives_one_verdict_on_stdout_and_a_line_per_cycle_with_its_energy() {
+    let dir = common::scratch("oscillation", "verdict");
+    let case = dir.join("case.toml");
+    let ports = battery::designer_ports(battery::SEED, battery::PORTS);
+    std::fs::write(&case, ports[5].case_toml(&Point::laminar_closed(5))).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args(["oscillate", case.to_str().unwrap(), "--frequency", "0.5"])
+        .args([
+            "--amplitude",
+            "2e-3",
+            "--steps-per-cycle",
+            "32",
+            "--cycles",
+            "5",
+            "--no-quasi-steady",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert!(o.status.success(), "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("oscillate.json")).unwrap())
+            .unwrap();
+    let energies: Vec<f64> = json["cycle_energy_j"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_f64().unwrap())
+        .collect();
+    // The verdict from the cycles themselves: repeated, and the last 4 cycles' energies within
+    // 0.5 % of the last one's.
+    let last4 = &energies[energies.len().saturating_sub(4)..];
+    let spread = (last4.iter().cloned().fold(f64::MIN, f64::max)
+        - last4.iter().cloned().fold(f64::MAX, f64::min))
+        / energies.last().unwrap().abs();
+    let periodic =
+        json["cycles_repeat"].as_bool().unwrap() && (energies.len() < 4 || spread <= 5e-3);
+    assert_eq!(json["periodic"].as_bool(), Some(periodic), "{json}");
+    let verdicts: Vec<&str> = stdout.lines().filter(|l| l.contains(" cycles (")).collect();
+    assert_eq!(verdicts.len(), 1, "one verdict on stdout: {stdout}");
+    let said_periodic = verdicts[0].contains(", periodic") && !verdicts[0].contains("not periodic");
+    assert_eq!(said_periodic, periodic, "{}", verdicts[0]);
+    assert!(
+        !stderr.contains("do not repeat to"),
+        "no second verdict: {stderr}"
+    );
+    // A progress line per cycle run, with that cycle's energy.
+    for (k, e) in energies.iter().enumerate() {
+        let head = format!("cycle {}/5: energy int F_z U dt = ", k + 1);
+        let line = stderr
+            .lines()
+            .find(|l| l.contains(&head))
+            .unwrap_or_else(|| panic!("no line for cycle {}: {stderr}", k + 1));
+        let said: f64 = line
+            .split(&head)
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            (said / e - 1.0).abs() < 1e-5,
+            "cycle {}: {said} vs {e}",
+            k + 1
+        );
+    }
+}

@@ -138,15 +138,34 @@ pub fn cycle_energy_j(records: &[StepRecord], dt_s: f64) -> f64 {
         * dt_s
 }
 
+/// What a periodic solve reports while it runs.
+#[derive(Debug, Clone, Copy)]
+pub enum PeriodicEvent<'a> {
+    /// An outer iteration of a time step.
+    Iteration(&'a Residuals),
+    /// A cycle completed.
+    Cycle {
+        /// Cycles done (1 for the first).
+        cycle: usize,
+        /// The most the solve runs.
+        max_cycles: usize,
+        /// Its energy `int F_z U dt`, J.
+        energy_j: f64,
+        /// Its energy's relative change from the cycle before (`None` for the first).
+        change: Option<f64>,
+    },
+}
+
 impl SimpleSolver {
     /// Marches `flow` under `drive` (its state at a time, s) from `controls.start_time_s` until
-    /// the cycle energy repeats or `max_cycles` are spent; `observe` sees every outer iteration.
+    /// the cycle energy repeats or `max_cycles` are spent; `observe` sees every outer iteration
+    /// and every completed cycle.
     pub fn solve_periodic(
         &mut self,
         mut flow: Flow,
         controls: &PeriodicControls,
         mut drive: impl FnMut(f64) -> DriveState,
-        mut observe: impl FnMut(&Residuals),
+        mut observe: impl FnMut(PeriodicEvent),
     ) -> Result<PeriodicSolution, SolverError> {
         if controls.steps_per_cycle < 4 || controls.max_cycles == 0 {
             return Err(SolverError::Setup(format!(
@@ -185,7 +204,7 @@ impl SimpleSolver {
             let rs = self.time_step(&mut flow, &levels, scheme, &time, iteration)?;
             iteration += rs.len();
             for r in &rs {
-                observe(r);
+                observe(PeriodicEvent::Iteration(r));
             }
             let last = rs.last().map_or(0.0, |r| r.max());
             let mut record = self.step_record(&flow, t, state.velocity_m_s, rs.len(), last);
@@ -217,6 +236,12 @@ impl SimpleSolver {
                     energy_j: e,
                     force_cos_n: h.cos,
                     force_sin_n: h.sin,
+                });
+                observe(PeriodicEvent::Cycle {
+                    cycle: signatures.len(),
+                    max_cycles: controls.max_cycles,
+                    energy_j: e,
+                    change,
                 });
                 last_phase_flows = std::mem::take(&mut phase_flows);
                 period_cycles =

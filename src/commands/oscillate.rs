@@ -7,7 +7,7 @@ use crate::oscillation::{self, Oscillated, Oscillation, OscillationSummary};
 use crate::output::plots::{self, Series};
 use crate::output::run_set::{Existing, RunSet};
 use crate::output::{self, write_atomic};
-use crate::progress::Progress;
+use crate::progress::CycleProgress;
 use anyhow::Context;
 use dynamics::DampingTable;
 use serde::Serialize;
@@ -130,27 +130,40 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
     let o = &o;
     let u_amp = drive.amplitude_m * 2.0 * std::f64::consts::PI * drive.frequency_hz;
     let table = quasi_steady_table(&case, o, &[u_amp])?;
-    let mut progress = Progress::new(&case.name, case.flow.model.equations(), o.quiet);
-    let result = oscillation::oscillate(&case, &drive, table.as_ref(), |r| progress.update(r))?;
+    let mut progress = CycleProgress::new(&case.name, drive.max_cycles, o.quiet);
+    let result = oscillation::oscillate(&case, &drive, table.as_ref(), |e| progress.update(e))?;
+    progress.finish();
     let s = &result.summary;
-    progress.finish(&describe(s));
     write_point(&o.out, &case, &result, table.as_ref(), true)?;
     set.finish()?;
+    crate::say!("{} {}", case.name, describe(s));
     warn(&case, s);
     Ok(())
+}
+
+/// The one verdict on a point's cycles ([`OscillationSummary::periodic`]) in words.
+pub fn verdict(s: &OscillationSummary) -> String {
+    match (s.periodic, s.repeat_period_cycles, s.cycle_energy_spread) {
+        (true, Some(2), _) => "periodic every second cycle".to_string(),
+        (true, _, _) => "periodic".to_string(),
+        (false, Some(_), Some(d)) => format!(
+            "not periodic to {} %: two cycles in a row agreed, but the last {} cycles' energy \
+             spreads over {:.1} %, so c_eq is uncertain by that much",
+            100.0 * oscillation::ENERGY_TOLERANCE,
+            oscillation::SPREAD_CYCLES,
+            100.0 * d
+        ),
+        (false, _, _) => "NOT periodic".to_string(),
+    }
 }
 
 /// One line on a finished point.
 fn describe(s: &OscillationSummary) -> String {
     format!(
-        "{} after {} cycles ({:.1} s): c_eq {:.5e} N s/m{}, L_eq {:.5e} m, Wo {:.1}, KC {:.2}",
-        match s.repeat_period_cycles {
-            Some(1) => "periodic",
-            Some(_) => "periodic every second cycle",
-            None => "NOT periodic",
-        },
+        "after {} cycles ({:.1} s), {}: c_eq {:.5e} N s/m{}, L_eq {:.5e} m, Wo {:.1}, KC {:.2}",
         s.cycles,
         s.wall_seconds,
+        verdict(s),
         s.c_eq_n_s_m,
         s.quasi_steady_c_eq_n_s_m.map_or(String::new(), |q| format!(
             " (quasi-steady {q:.5e}, ratio {:.3})",
@@ -185,21 +198,6 @@ fn warn(case: &Case, s: &OscillationSummary) {
             "note: {} at {} Hz, {} m: the flow repeats every second cycle (its cycles alternate); \
              every figure is the mean of the last two",
             case.name, s.frequency_hz, s.amplitude_m
-        );
-    } else if let Some(spread) = s
-        .cycle_energy_spread
-        .filter(|&d| d > oscillation::ENERGY_TOLERANCE)
-    {
-        eprintln!(
-            "note: {} at {} Hz, {} m: the dissipated energy of the last {} cycles spreads over {:.1} % \
-             (the cycles do not repeat to {} %): c_eq is uncertain by that much (history.csv holds \
-             every cycle)",
-            case.name,
-            s.frequency_hz,
-            s.amplitude_m,
-            oscillation::SPREAD_CYCLES,
-            100.0 * spread,
-            100.0 * oscillation::ENERGY_TOLERANCE
         );
     }
     if s.max_step_residual > oscillation::OUTER_TOLERANCE {
