@@ -569,3 +569,79 @@ fn a_table_of_another_port_is_refused_unless_the_user_says_which_port_wins() {
     assert_eq!(code, Some(0), "{err}");
     assert!(out.contains("the one"), "{out}");
 }
+
+/// The x-axis tick labels of an SVG plot: (pixel x, value), from the middle-anchored numbers.
+fn x_ticks(svg: &str) -> Vec<(f64, f64)> {
+    svg.split("<text")
+        .skip(1)
+        .filter(|t| t.contains("text-anchor=\"middle\"") && !t.contains("rotate("))
+        .filter_map(|t| {
+            let x: f64 = t.split("x=\"").nth(1)?.split('"').next()?.parse().ok()?;
+            let body = t.split_once('>')?.1.split("</text>").next()?.trim();
+            Some((x, body.parse::<f64>().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn a_notch_on_extrapolated_spring_data_is_flagged_and_its_band_shaded() {
+    let dir = scratch("spring-extrapolated");
+    // The screen model with a short port (tuning near 50 Hz, above the measured spring's 5-40 Hz)
+    // swept to 60 Hz, and as shipped (its notch inside the table).
+    let model = case_text("screen-absorber.toml");
+    let (a, b) = (
+        model.find("\n[model.absorber]").unwrap(),
+        model.find("\n[hydraulic]").unwrap(),
+    );
+    let short = format!("{}{}", &model[..a], &model[b..])
+        .replace("port_length_m = 0.205", "port_length_m = 0.05")
+        .replace("stop_hz = 40.0", "stop_hz = 60.0");
+    let (code, err, s) = frf(&dir, &short, None);
+    assert_eq!(code, 0, "{err}");
+    let fa = s["isolation_frequency_hz"].as_f64().unwrap();
+    let notch = s["notch"]["frequency_hz"].as_f64().unwrap();
+    assert!(
+        fa > 40.0 && notch > 40.0,
+        "premise: tuned above the table ({fa}, {notch})"
+    );
+    assert_eq!(s["isolation_on_extrapolated_spring"], true);
+    assert_eq!(s["notch_on_extrapolated_spring"], true);
+    assert_eq!(s["spring_table_range_hz"], serde_json::json!([5.0, 40.0]));
+    assert!(err.contains("rests on extrapolated spring data"), "{err}");
+    // The band from the table's end to the plot's: its rectangle spans 40-60 Hz on the axis.
+    let svg = std::fs::read_to_string(dir.join("out/force-transmissibility.svg")).unwrap();
+    assert!(svg.contains("spring extrapolated (table 5-40 Hz)"));
+    let ticks = x_ticks(&svg);
+    let ((xa, fa_tick), (xb, fb_tick)) = (ticks[0], ticks[ticks.len() - 1]);
+    let pixel = |f: f64| xa + (f - fa_tick) * (xb - xa) / (fb_tick - fa_tick);
+    let band = svg
+        .split("<rect")
+        .skip(1)
+        .find(|r| r.contains("opacity=\"0.18\"") && !r.contains("width=\"20\""))
+        .expect("a shaded band");
+    let attr = |k: &str| -> f64 {
+        band.split(&format!(" {k}=\""))
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(
+        (attr("x") - pixel(40.0)).abs() <= 1.5,
+        "{band} vs {}",
+        pixel(40.0)
+    );
+    assert!(
+        (attr("x") + attr("width") - pixel(60.0)).abs() <= 1.5,
+        "{band}"
+    );
+    // As shipped: inside the table, nothing flagged.
+    let (code, err, s) = frf(&scratch("spring-inside"), &model, None);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(s["isolation_on_extrapolated_spring"], false);
+    assert_eq!(s["notch_on_extrapolated_spring"], false);
+    assert!(!err.contains("extrapolated spring"), "{err}");
+}

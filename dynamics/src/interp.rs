@@ -58,6 +58,65 @@ pub(crate) fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> (f64, TableRange) {
     (ys[i - 1] + t * (ys[i] - ys[i - 1]), range)
 }
 
+/// Monotone piecewise-cubic Hermite interpolation (PCHIP: Fritsch & Carlson 1980, SIAM J. Numer.
+/// Anal. 17, 238, with the slopes of Fritsch & Butland 1984 as SciPy's `PchipInterpolator` has
+/// them) of `(xs, ys)` at `x`, clamped to the end values outside the range as [`interpolate`].
+/// It passes through every point, has a continuous first derivative and never overshoots the
+/// data between two points, so a measured table puts no kinks into a response curve. Written
+/// here: the well-kept interpolation crates offer splines that overshoot, not PCHIP.
+pub(crate) fn interpolate_monotone_cubic(xs: &[f64], ys: &[f64], x: f64) -> (f64, TableRange) {
+    let n = xs.len();
+    let range = TableRange::classify(x, xs[0], xs[n - 1]);
+    if n < 3 || range.is_outside() {
+        return interpolate(xs, ys, x);
+    }
+    let i = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
+    let slope = |k: usize| pchip_slope(xs, ys, k);
+    let (x0, x1, y0, y1) = (xs[i - 1], xs[i], ys[i - 1], ys[i]);
+    let h = x1 - x0;
+    let t = (x - x0) / h;
+    // Cubic Hermite basis on [x0, x1].
+    let h00 = (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t);
+    let h10 = t * (1.0 - t) * (1.0 - t);
+    let h01 = t * t * (3.0 - 2.0 * t);
+    let h11 = t * t * (t - 1.0);
+    (
+        h00 * y0 + h10 * h * slope(i - 1) + h01 * y1 + h11 * h * slope(i),
+        range,
+    )
+}
+
+/// The PCHIP slope at point `k` of a table of at least three points.
+fn pchip_slope(xs: &[f64], ys: &[f64], k: usize) -> f64 {
+    let n = xs.len();
+    let h = |j: usize| xs[j + 1] - xs[j];
+    let d = |j: usize| (ys[j + 1] - ys[j]) / h(j);
+    // One-sided three-point estimate at an end, kept to the data's shape.
+    let end = |h0: f64, h1: f64, d0: f64, d1: f64| {
+        let m = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+        if m.signum() != d0.signum() || d0 == 0.0 {
+            0.0
+        } else if d0.signum() != d1.signum() && m.abs() > 3.0 * d0.abs() {
+            3.0 * d0
+        } else {
+            m
+        }
+    };
+    if k == 0 {
+        return end(h(0), h(1), d(0), d(1));
+    }
+    if k == n - 1 {
+        return end(h(n - 2), h(n - 3), d(n - 2), d(n - 3));
+    }
+    let (d0, d1) = (d(k - 1), d(k));
+    if d0 * d1 <= 0.0 {
+        return 0.0;
+    }
+    // Weighted harmonic mean of the neighbouring secants.
+    let (w1, w2) = (2.0 * h(k) + h(k - 1), h(k) + 2.0 * h(k - 1));
+    (w1 + w2) / (w1 / d0 + w2 / d1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

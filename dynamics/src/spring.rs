@@ -2,7 +2,8 @@
 //!
 //! The spring enters the absorber as the hysteretic complex stiffness `k(f) (1 + i eta(f))`, valid
 //! for steady-state harmonic response only. Between table rows `k` and `eta` are interpolated
-//! linearly in frequency; outside the table they are held at the end values and the sample says so
+//! by monotone cubics in frequency (PCHIP: smooth, no overshoot, so no kinks at the rows enter
+//! the FRF); outside the table they are held at the end values and the sample says so
 //! ([`TableRange`]).
 //!
 //! [`APPENDIX_G_55_SHORE_A`] is the seed's appendix G spring (55 Shore A): `k_0` of table I.3 (MN/m,
@@ -10,7 +11,7 @@
 //! The same data ship as `dynamics/data/spring-55-shore-a.csv`.
 
 use crate::error::SpringTableError;
-use crate::interp::{interpolate, TableRange};
+use crate::interp::{interpolate_monotone_cubic, TableRange};
 use crate::model::C64;
 
 /// The CSV header [`SpringTable::from_csv`] requires.
@@ -191,11 +192,13 @@ impl SpringTable {
         (self.frequency_hz[0], self.frequency_hz[n - 1])
     }
 
-    /// `k(f)` and `eta(f)` by linear interpolation, clamped (and flagged) outside the table.
+    /// `k(f)` and `eta(f)` by monotone cubic interpolation, clamped (and flagged) outside the
+    /// table.
     pub fn at(&self, frequency_hz: f64) -> SpringSample {
         let (stiffness_n_m, range) =
-            interpolate(&self.frequency_hz, &self.stiffness_n_m, frequency_hz);
-        let (loss_factor, _) = interpolate(&self.frequency_hz, &self.loss_factor, frequency_hz);
+            interpolate_monotone_cubic(&self.frequency_hz, &self.stiffness_n_m, frequency_hz);
+        let (loss_factor, _) =
+            interpolate_monotone_cubic(&self.frequency_hz, &self.loss_factor, frequency_hz);
         SpringSample {
             stiffness_n_m,
             loss_factor,

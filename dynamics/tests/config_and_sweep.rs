@@ -168,10 +168,11 @@ fn measured_spring_moves_the_isolation_frequency_and_sets_the_floor() {
     };
     let out = frf_sweep(&sys, &grid, &options).unwrap();
     assert!(out.failures.is_empty(), "{:?}", out.failures);
-    // By hand: between the 19 and 26 Hz rows k(f) = 3.63e6 + (f - 19) 0.52e6 / 7.
+    // The fixed point f_a = sqrt(k(f_a) / m_eff) / 2 pi of the measured k(f) (its interpolation
+    // is checked in spring.rs), between the 19 and 26 Hz rows.
     let fa = out.isolation_frequency_hz.unwrap();
     assert!(fa > 19.0 && fa < 26.0, "{fa}");
-    let k = 3.63e6 + (fa - 19.0) * 0.52e6 / 7.0;
+    let k = spring.at(fa).stiffness_n_m;
     let m_eff = 0.0779272 * 52.8926 * 51.8926;
     assert!((fa - (k / m_eff).sqrt() / (2.0 * PI)).abs() < 1e-3, "{fa}");
     // Frequencies below 5 Hz and above 40 Hz lie outside the spring table.
@@ -186,12 +187,12 @@ fn measured_spring_moves_the_isolation_frequency_and_sets_the_floor() {
         "{notch:?}"
     );
     assert_eq!(notch.floor, NotchFloor::Spring, "{notch:?}");
-    // A.20 by hand at the notch frequency (between the 19 and 26 Hz rows).
+    // A.20 by hand at the notch frequency (between the 19 and 26 Hz rows), with the spring as
+    // measured there.
     let f = notch.frequency_hz;
     assert!(f > 19.0 && f < 26.0);
-    let t = (f - 19.0) / 7.0;
-    let kf = 3.63e6 + t * 0.52e6;
-    let eta = 0.51 + t * 0.02;
+    let sample = spring.at(f);
+    let (kf, eta) = (sample.stiffness_n_m, sample.loss_factor);
     let w = 2.0 * PI * f;
     let c = out.absorber_damping_n_s_m[notch.index];
     let q = (0.160f64 / 0.022).powi(2);

@@ -1,5 +1,6 @@
 //! The measured spring of appendix G: the shipped CSV against tables I.3 (k_0) and I.5 (eta_0),
-//! interpolation and clamping, and the typed errors of bad tables.
+//! smooth interpolation (through the rows, no kink, no overshoot) and clamping, and the typed
+//! errors of bad tables.
 
 use dynamics::spring::{SpringRow, SPRING_CSV_HEADER};
 use dynamics::{SpringTable, SpringTableError, TableRange, APPENDIX_G_55_SHORE_A};
@@ -32,14 +33,58 @@ fn shipped_csv_and_constant_are_appendix_g() {
 }
 
 #[test]
-fn interpolates_linearly_and_flags_outside() {
+fn interpolates_smoothly_without_overshoot_and_flags_outside() {
     let t = SpringTable::appendix_g();
-    let s = t.at(12.5);
-    assert!((s.stiffness_n_m - 0.5 * (3.39e6 + 3.54e6)).abs() < 1e-6);
-    assert!((s.loss_factor - 0.46).abs() < 1e-12);
+    let rows = t.rows();
+    // Through every measured point.
+    for r in &rows {
+        let s = t.at(r.frequency_hz);
+        assert!(
+            (s.stiffness_n_m / r.stiffness_n_m - 1.0).abs() < 1e-12,
+            "{r:?}"
+        );
+        assert!((s.loss_factor - r.loss_factor).abs() < 1e-12, "{r:?}");
+    }
+    // A continuous slope at every interior row (linear interpolation jumps there: at 30 Hz
+    // from +128 kN/m/Hz to -32 kN/m/Hz), and no value outside its two neighbours' range.
+    let h = 1e-4;
+    for w in rows.windows(3) {
+        let f = w[1].frequency_hz;
+        let k = |f: f64| t.at(f).stiffness_n_m;
+        let (left, right) = ((k(f) - k(f - h)) / h, (k(f + h) - k(f)) / h);
+        let scale = ((w[2].stiffness_n_m - w[0].stiffness_n_m)
+            / (w[2].frequency_hz - w[0].frequency_hz))
+            .abs()
+            .max(1e3);
+        assert!(
+            (left - right).abs() < 1e-2 * scale,
+            "kink at {f} Hz: {left} vs {right}"
+        );
+    }
+    for w in rows.windows(2) {
+        let (lo, hi) = (
+            w[0].stiffness_n_m.min(w[1].stiffness_n_m),
+            w[0].stiffness_n_m.max(w[1].stiffness_n_m),
+        );
+        for j in 1..20 {
+            let f = w[0].frequency_hz + (w[1].frequency_hz - w[0].frequency_hz) * j as f64 / 20.0;
+            let k = t.at(f).stiffness_n_m;
+            assert!(k >= lo - 1e-6 && k <= hi + 1e-6, "overshoot at {f} Hz: {k}");
+        }
+    }
+    // A spring whose k and eta are linear in f is interpolated exactly.
+    let r = |f: f64| SpringRow {
+        frequency_hz: f,
+        stiffness_n_m: 1e6 + 2e4 * f,
+        loss_factor: 0.1 + 0.01 * f,
+    };
+    let linear = SpringTable::new(&[r(5.0), r(10.0), r(20.0), r(25.0), r(40.0)]).unwrap();
+    let s = linear.at(12.5);
+    assert!((s.stiffness_n_m - (1e6 + 2e4 * 12.5)).abs() < 1e-6);
+    assert!((s.loss_factor - 0.225).abs() < 1e-12);
     assert_eq!(s.range, TableRange::Inside);
     let z = s.complex_stiffness_n_m();
-    assert!((z.im - s.stiffness_n_m * 0.46).abs() < 1e-6);
+    assert!((z.im - s.stiffness_n_m * 0.225).abs() < 1e-6);
     let low = t.at(2.0);
     assert_eq!(low.range, TableRange::Below);
     assert_eq!((low.stiffness_n_m, low.loss_factor), (3.05e6, 0.30));

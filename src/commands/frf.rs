@@ -5,7 +5,7 @@
 use crate::case::CaseError;
 use crate::frf_case::FrfCase;
 use crate::output::frf::{self as frf_out, FrfSummary};
-use crate::output::plots::{log_plot, log_plot_marked, Marks, Series};
+use crate::output::plots::{log_plot_marked, Marks, Series};
 use crate::output::run_set::{self, Existing, RunSet};
 use dynamics::{
     frf_sweep, AbsorberSystem, AmplitudeDamper, DampingMethod, DampingTable, FrfSweep,
@@ -305,15 +305,22 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
     };
     let n = runs.first().map_or(0, |r| r.1.receptance.len());
     let x = "frequency [Hz]";
+    // Where the measured spring's end values stand in, shaded on every plot.
+    let mut bands = Marks::default();
+    if let Some((lo, hi)) = runs.iter().find_map(|r| r.1.spring_table_range_hz) {
+        let label = format!("spring extrapolated (table {lo}-{hi} Hz)");
+        bands.bands = vec![([f64::MIN, lo], label.clone()), ([hi, f64::MAX], label)];
+    }
     for i in 0..n {
         let title = format!("response of mass {} to F_1: |alpha_{}1|", i + 1, i + 1);
         let series = curves(&|s: &FrfSweep| s.receptance[i].magnitude.as_slice());
-        log_plot(
+        log_plot_marked(
             &out.join(format!("alpha{}1.svg", i + 1)),
             &title,
             x,
             "|alpha| [m/N]",
             &series,
+            &bands,
         )?;
     }
     if n == 3 {
@@ -338,18 +345,19 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
                         .collect(),
                 })
                 .collect();
-            log_plot(
+            log_plot_marked(
                 &out.join(format!("{name}.svg")),
                 &format!("displacement transmissibility {title}"),
                 x,
                 name,
                 &series,
+                &bands,
             )?;
         }
     }
     let series = curves(&|s: &FrfSweep| s.force_transmissibility.magnitude.as_slice());
     // Each run's isolation frequency as a line and its notch ringed.
-    let mut marks = Marks::default();
+    let mut marks = bands;
     for (label, s) in runs {
         if let Some(fa) = s.isolation_frequency_hz {
             marks.lines.push((fa, format!("f_a {fa:.2} Hz ({label})")));

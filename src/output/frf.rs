@@ -23,6 +23,13 @@ pub struct FrfSummary {
     pub failures: Vec<String>,
     /// Warnings (table ranges, fixed points).
     pub warnings: Vec<String>,
+    /// The measured spring's frequency range, Hz (null without a spring table); outside it the
+    /// table's end values stand in.
+    pub spring_table_range_hz: Option<(f64, f64)>,
+    /// True when the isolation frequency rests on extrapolated spring data.
+    pub isolation_on_extrapolated_spring: bool,
+    /// True when the notch rests on extrapolated spring data.
+    pub notch_on_extrapolated_spring: bool,
     /// Force amplitude F_0, N.
     pub force_amplitude_n: f64,
     /// Undamped mode shapes (one list per mode, in natural-frequency order, scaled to a largest
@@ -44,6 +51,9 @@ pub fn summary(sweep: &FrfSweep, f0: f64) -> FrfSummary {
             .map(|f| format!("{} Hz: {}", f.frequency_hz, f.message))
             .collect(),
         warnings: sweep.warnings.iter().map(|w| w.to_string()).collect(),
+        spring_table_range_hz: sweep.spring_table_range_hz,
+        isolation_on_extrapolated_spring: sweep.isolation_on_extrapolated_spring,
+        notch_on_extrapolated_spring: sweep.notch_on_extrapolated_spring,
         force_amplitude_n: f0,
         mode_shapes: Vec::new(),
     }

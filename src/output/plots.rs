@@ -30,7 +30,13 @@ pub struct Marks {
     pub lines: Vec<(f64, String)>,
     /// ((x, y), label) of each ringed point.
     pub points: Vec<((f64, f64), String)>,
+    /// ([x_start, x_end], label) of each shaded band (an x range where an input is
+    /// extrapolated); one legend entry per distinct label.
+    pub bands: Vec<([f64; 2], String)>,
 }
+
+/// Grey of the shaded bands: light enough that the curves over it stay legible.
+const BAND_SHADE: f64 = 0.18;
 
 /// The corner of the plot area where the fewest points lie (in the axes' own scaling, `to_unit`
 /// maps a point to [0, 1]^2), so the legend covers as little of the curves as it can.
@@ -282,6 +288,23 @@ pub fn log_plot_marked(
             .y_labels(12)
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
+        // Bands first, so the curves lie over them.
+        let mut labelled: Vec<&str> = Vec::new();
+        for ([a, b], label) in &marks.bands {
+            let (a, b) = (a.max(x0), b.min(x1));
+            if a >= b {
+                continue;
+            }
+            let shade = BLACK.mix(BAND_SHADE).filled();
+            let drawn =
+                chart.draw_series(std::iter::once(Rectangle::new([(a, ya), (b, yb)], shade)))?;
+            if !labelled.contains(&label.as_str()) {
+                labelled.push(label);
+                drawn.label(label.clone()).legend(move |(lx, ly)| {
+                    Rectangle::new([(lx, ly - 5), (lx + 20, ly + 5)], shade)
+                });
+            }
+        }
         for (i, s) in series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
             let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.1 > 0.0).collect();

@@ -89,6 +89,16 @@ pub struct OutsideTable {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
 pub enum SweepWarning {
+    /// The isolation frequency or the notch lies outside the measured spring's table, where its
+    /// end values stand in for a stiffness nobody measured.
+    ExtrapolatedSpring {
+        /// "isolation frequency" or "notch".
+        what: String,
+        /// Its frequency, Hz.
+        frequency_hz: f64,
+        /// The spring table's frequency range, Hz.
+        table_range_hz: (f64, f64),
+    },
     /// Some frequencies lay outside the spring table (its end values were used).
     SpringOutOfRange {
         /// Number of such frequencies.
@@ -163,6 +173,12 @@ pub struct FrfSweep {
     pub damper_range: Vec<TableRange>,
     /// Frequency against the spring table (Inside without a measured spring).
     pub spring_range: Vec<TableRange>,
+    /// The measured spring's frequency range, Hz (`None` without a spring table).
+    pub spring_table_range_hz: Option<(f64, f64)>,
+    /// True when the isolation frequency lies outside the spring table.
+    pub isolation_on_extrapolated_spring: bool,
+    /// True when the notch lies outside the spring table.
+    pub notch_on_extrapolated_spring: bool,
     /// Damper iterations per frequency (0 without a port damper).
     pub damper_iterations: Vec<usize>,
     /// Undamped natural frequencies, ascending.
@@ -182,6 +198,16 @@ pub struct FrfSweep {
 impl std::fmt::Display for SweepWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            SweepWarning::ExtrapolatedSpring {
+                what,
+                frequency_hz,
+                table_range_hz: (lo, hi),
+            } => write!(
+                f,
+                "the {what} ({frequency_hz:.3} Hz) rests on extrapolated spring data: it lies \
+                 outside the spring table's {lo}-{hi} Hz, where the table's end values were \
+                 used; measure the spring there"
+            ),
             SweepWarning::SpringOutOfRange {
                 points,
                 first_hz,

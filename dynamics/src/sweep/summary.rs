@@ -68,6 +68,26 @@ pub(super) fn summarise(
     }
     out.notch = find_notch(out);
     out.peaks = find_peaks(out);
+    if let Some(spring) = options.spring {
+        let (lo, hi) = spring.frequency_range_hz();
+        out.spring_table_range_hz = Some((lo, hi));
+        let outside = |f: f64| !(lo..=hi).contains(&f);
+        let mut flag = |what: &str, f: Option<f64>| {
+            let hit = f.filter(|&f| outside(f));
+            if let Some(f) = hit {
+                out.warnings.push(SweepWarning::ExtrapolatedSpring {
+                    what: what.to_string(),
+                    frequency_hz: f,
+                    table_range_hz: (lo, hi),
+                });
+            }
+            hit.is_some()
+        };
+        let fa = out.isolation_frequency_hz;
+        let notch = out.notch.map(|n| n.frequency_hz);
+        out.isolation_on_extrapolated_spring = flag("isolation frequency", fa);
+        out.notch_on_extrapolated_spring = flag("notch", notch);
+    }
     if let (Some(&a), Some(&b)) = (out.frequency_hz.first(), out.frequency_hz.last()) {
         if let Some(fa) = out
             .isolation_frequency_hz
