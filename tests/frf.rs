@@ -645,3 +645,136 @@ fn a_notch_on_extrapolated_spring_data_is_flagged_and_its_band_shaded() {
     assert_eq!(s["notch_on_extrapolated_spring"], false);
     assert!(!err.contains("extrapolated spring"), "{err}");
 }
+
+/// A laminar sweep of designer port `i` at +-0.5, 1 and 1.5 times its laminar velocity into
+/// `dir/sweep`: (its damping.csv, the sweep's stderr).
+fn two_way_sweep(dir: &Path, i: usize) -> (PathBuf, String) {
+    use portdamp::validate::battery::{self, Point};
+    let port = &battery::designer_ports(battery::SEED, battery::PORTS)[i];
+    let point = Point::laminar_closed(i);
+    let v = port.velocity(&point);
+    let list: Vec<String> = [-1.5, -1.0, -0.5, 0.5, 1.0, 1.5]
+        .iter()
+        .map(|k| format!("{:.8}", k * v))
+        .collect();
+    let case = port.case_toml(&point).replace(
+        "[flow]\n",
+        &format!("[flow]\nvelocities = [{}]\n", list.join(", ")),
+    ) + "[mesh]\nradial_cells = 8\n";
+    std::fs::write(dir.join("sweep.toml"), case).unwrap();
+    let out = dir.join("sweep");
+    let o = Command::new(BIN)
+        .args(["sweep", dir.join("sweep.toml").to_str().unwrap(), "--quiet"])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    (out.join("damping.csv"), err)
+}
+
+/// `(c_lin, c_quad)` of the least-squares `F = c_lin v + c_quad v|v|` through `rows` (v, F),
+/// by the 2 x 2 normal equations.
+fn least_squares_law(rows: &[(f64, f64)]) -> (f64, f64) {
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(v, f) in rows {
+        let (x1, x2) = (v, v * v.abs());
+        a11 += x1 * x1;
+        a12 += x1 * x2;
+        a22 += x2 * x2;
+        b1 += x1 * f;
+        b2 += x2 * f;
+    }
+    let det = a11 * a22 - a12 * a12;
+    ((a22 * b1 - a12 * b2) / det, (a11 * b2 - a12 * b1) / det)
+}
+
+#[test]
+fn an_asymmetric_port_gets_a_law_per_direction_and_a_warning() {
+    // Designer port 2: a 58-degree entry cone and a sudden exit.
+    let dir = scratch("asymmetric");
+    let (table, err) = two_way_sweep(&dir, 2);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(table.with_file_name("damping.json")).unwrap(),
+    )
+    .unwrap();
+    // (velocity, force, damping) of each row.
+    type Row = (f64, f64, f64);
+    let rows: Vec<Row> = json["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let f = |k: &str| r[k].as_f64().unwrap();
+            (f("velocity_m_s"), f("force_z_n"), f("damping_n_s_m"))
+        })
+        .collect();
+    // Premise: c at the same |v| more than 10 % apart between the directions.
+    let fwd: Vec<Row> = rows.iter().copied().filter(|r| r.0 > 0.0).collect();
+    let rev: Vec<Row> = rows.iter().copied().filter(|r| r.0 < 0.0).collect();
+    let apart = fwd
+        .iter()
+        .zip(rev.iter().rev())
+        .map(|(f, r): (&Row, &Row)| (f.2 - r.2).abs() / f.2.min(r.2))
+        .fold(0.0, f64::max);
+    assert!(apart > 0.1, "premise: an asymmetric port ({apart})");
+    assert!(
+        err.contains("the two flow directions differ")
+            && err.contains(&format!("{:.0} % apart", 100.0 * apart)),
+        "{err}"
+    );
+    // Each direction's law is the least-squares law through its own rows.
+    let by = &json["force_law_by_direction"];
+    let mut laws = Vec::new();
+    for (way, side) in [("forward", &fwd), ("reverse", &rev)] {
+        let vf: Vec<(f64, f64)> = side.iter().map(|r| (r.0, r.1)).collect();
+        let (a, b) = least_squares_law(&vf);
+        let law = &by[way]["law"];
+        let (ga, gb) = (
+            law["linear_n_s_m"].as_f64().unwrap(),
+            law["quadratic_n_s2_m2"].as_f64().unwrap(),
+        );
+        assert!(
+            (ga - a).abs() < 1e-6 * (a.abs() + b.abs() * 1e-2),
+            "{way}: c_lin {ga} vs {a}"
+        );
+        assert!((gb / b - 1.0).abs() < 1e-6, "{way}: c_quad {gb} vs {b}");
+        laws.push((a, b));
+    }
+    // frf's describing function is the mean of the two laws' at every frequency's amplitude.
+    let model = dir.join("model.toml");
+    std::fs::write(&model, case_text("screen-absorber.toml")).unwrap();
+    let o = Command::new(BIN)
+        .args([
+            "frf",
+            model.to_str().unwrap(),
+            "--damping",
+            table.to_str().unwrap(),
+        ])
+        .args([
+            "--port-from",
+            "table",
+            "--out",
+            dir.join("frf").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join("frf/frf.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (c_col, v_col) = (
+        col("absorber_damping_n_s_m"),
+        col("damper_velocity_amplitude_m_s"),
+    );
+    let df = |(a, b): (f64, f64), v: f64| a + 8.0 / (3.0 * std::f64::consts::PI) * b * v;
+    for line in csv.lines().skip(1).step_by(100) {
+        let x: Vec<f64> = line.split(',').map(|t| t.parse().unwrap()).collect();
+        let want = 0.5 * (df(laws[0], x[v_col]) + df(laws[1], x[v_col]));
+        assert!((x[c_col] / want - 1.0).abs() < 1e-6, "{line}: {want}");
+    }
+    // A port whose directions agree (designer port 5, Re_port 224) gets no warning.
+    let dir = scratch("symmetric");
+    let (_, err) = two_way_sweep(&dir, 5);
+    assert!(!err.contains("directions differ"), "{err}");
+}

@@ -44,8 +44,8 @@ pub use absorber::{AbsorberSystem, SeedSystem};
 pub use assembly::ModelBuilder;
 pub use config::ModelFile;
 pub use damping::{
-    AmplitudeDamper, DamperState, DampingMethod, DampingTable, ForceLaw, ForceLawFit,
-    OscillationMap, OscillationPoint, PortDamper,
+    AmplitudeDamper, DamperState, DampingMethod, DampingTable, DirectionAsymmetry, DirectionalFit,
+    ForceLaw, ForceLawFit, OscillationMap, OscillationPoint, PortDamper,
 };
 pub use error::{DampingTableError, DynamicsError, SpringTableError};
 pub use hydraulic::HydraulicPort;

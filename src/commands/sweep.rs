@@ -377,19 +377,43 @@ pub fn write_sweep(
     vtu::write_pvd(&out.join("sweep.pvd"), &entries)?;
     table::write_csv(&out.join("damping.csv"), &summaries)?;
     write_json(&out.join("damping.json"), &json)?;
-    let fit = (json.fit_rows > 0).then_some((json.c_lin_n_s_m, json.c_quad_n_s2_m2));
+    let coefficients = |f: &dynamics::ForceLawFit| (f.law.linear_n_s_m, f.law.quadratic_n_s2_m2);
+    let fit = match &json.force_law_by_direction {
+        Some(d) => Some(FittedLaw::ByDirection {
+            forward: coefficients(&d.forward),
+            reverse: coefficients(&d.reverse),
+        }),
+        None => {
+            (json.fit_rows > 0).then_some(FittedLaw::Odd((json.c_lin_n_s_m, json.c_quad_n_s2_m2)))
+        }
+    };
     plot_sweep(out, &case.name, &summaries, fit)?;
     Ok(json)
 }
 
+/// The force law a sweep's plots draw: `(c_lin, c_quad)` of one odd law, or of each direction.
+#[derive(Debug, Clone, Copy)]
+pub enum FittedLaw {
+    /// One law for both directions (a table of one direction is taken as odd).
+    Odd((f64, f64)),
+    /// The forward law for `v > 0` and the reverse one for `v < 0`.
+    ByDirection {
+        /// Forward `(c_lin, c_quad)`.
+        forward: (f64, f64),
+        /// Reverse `(c_lin, c_quad)`.
+        reverse: (f64, f64),
+    },
+}
+
 /// The seed-style plots of one sweep: pressure drops, force and damping against velocity (with
-/// the force-law fit `(c_lin, c_quad)` drawn when there is one), and the same on log-log axes
-/// against |x'|, each direction its own line, so the low speeds are not squashed.
+/// the force-law fit drawn when there is one, each direction's on its own side of v = 0, never
+/// across it), and the same on log-log axes against |x'|, each direction its own line, so the
+/// low speeds are not squashed.
 pub fn plot_sweep(
     out: &Path,
     name: &str,
     s: &[Summary],
-    fit: Option<(f64, f64)>,
+    fit: Option<FittedLaw>,
 ) -> anyhow::Result<()> {
     let series = |label: &str, f: &dyn Fn(&Summary) -> f64| Series {
         line_only: false,
@@ -397,25 +421,42 @@ pub fn plot_sweep(
         points: s.iter().map(|p| (p.velocity_m_s, f(p))).collect(),
         unconverged: s.iter().map(|p| !p.converged).collect(),
     };
-    // The fit on 100 velocities over the swept range.
-    let fitted = |label: &str, f: &dyn Fn(f64, f64, f64) -> f64| -> Option<Series> {
-        let (c_lin, c_quad) = fit?;
-        let (lo, hi) = s
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.velocity_m_s), hi.max(p.velocity_m_s))
-            });
-        let points: Vec<(f64, f64)> = (0..=100)
-            .map(|k| lo + (hi - lo) * k as f64 / 100.0)
-            .filter(|v| *v != 0.0)
-            .map(|v| (v, f(v, c_lin, c_quad)))
-            .collect();
-        Some(Series {
-            line_only: true,
-            label: label.to_string(),
-            unconverged: vec![false; points.len()],
-            points,
-        })
+    // The fit on 100 velocities over each direction's swept range.
+    let fitted = |label: &str, f: &dyn Fn(f64, f64, f64) -> f64| -> Vec<Series> {
+        let Some(fit) = fit else {
+            return Vec::new();
+        };
+        let sides: Vec<(f64, (f64, f64), &str)> = match fit {
+            FittedLaw::Odd(c) => vec![(1.0, c, ""), (-1.0, c, "")],
+            FittedLaw::ByDirection { forward, reverse } => {
+                vec![(1.0, forward, " (forward)"), (-1.0, reverse, " (reverse)")]
+            }
+        };
+        sides
+            .into_iter()
+            .filter_map(|(sign, (c_lin, c_quad), side)| {
+                let speeds: Vec<f64> = s
+                    .iter()
+                    .map(|p| p.velocity_m_s * sign)
+                    .filter(|v| *v > 0.0)
+                    .collect();
+                let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = speeds.iter().copied().fold(0.0, f64::max);
+                if speeds.is_empty() {
+                    return None;
+                }
+                let points: Vec<(f64, f64)> = (0..=100)
+                    .map(|k| sign * (lo + (hi - lo) * k as f64 / 100.0))
+                    .map(|v| (v, f(v, c_lin, c_quad)))
+                    .collect();
+                Some(Series {
+                    line_only: true,
+                    label: format!("{label}{side}"),
+                    unconverged: vec![false; points.len()],
+                    points,
+                })
+            })
+            .collect()
     };
     let v = "relative velocity x' [m/s]";
     line_plot(
@@ -606,6 +647,34 @@ fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
             (whole && point.point_sha256 == *key).then_some(point)
         })
         .collect()
+}
+
+/// A warning when one odd law misfits a table whose two directions differ: their c at one |v|
+/// more than [`dynamics::damping::ASYMMETRY_TOLERANCE`] apart, or the odd fit's r^2 below
+/// [`dynamics::damping::SYMMETRIC_R_SQUARED_MIN`].
+pub fn asymmetry_warning(json: &table::DampingJson) -> Option<String> {
+    use dynamics::damping::{ASYMMETRY_TOLERANCE, SYMMETRIC_R_SQUARED_MIN};
+    json.force_law_by_direction.as_ref()?;
+    let a = json.direction_asymmetry;
+    let apart = a.is_some_and(|a| a.relative_difference > ASYMMETRY_TOLERANCE);
+    if !apart && json.r_squared >= SYMMETRIC_R_SQUARED_MIN {
+        return None;
+    }
+    let at = a.map_or(String::new(), |a| {
+        format!(
+            "c at |x'| = {} m/s is {:.4e} N s/m forward and {:.4e} in reverse ({:.0} % apart); ",
+            a.speed_m_s,
+            a.forward_n_s_m,
+            a.reverse_n_s_m,
+            100.0 * a.relative_difference
+        )
+    });
+    Some(format!(
+        "the two flow directions differ: {at}the one odd law c_lin v + c_quad v|v| fits both with \
+         r^2 = {:.4}; frf's describing function uses each direction's own law (above, and \
+         force_law_by_direction in damping.json)",
+        json.r_squared
+    ))
 }
 
 /// `verify`'s ratio errors as `sweep` names the ratio: `--verify`, not `--ratio`.
@@ -845,6 +914,20 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
             "force law F = c_lin v + c_quad v|v|: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
             json.c_lin_n_s_m, json.c_quad_n_s2_m2, json.r_squared, json.fit_rows
         );
+    }
+    if let Some(d) = &json.force_law_by_direction {
+        for (way, f) in [("forward", &d.forward), ("reverse", &d.reverse)] {
+            crate::say!(
+                "  {way}: c_lin = {:.4e} N s/m, c_quad = {:.4e} N s^2/m^2, r^2 = {:.5} ({} rows)",
+                f.law.linear_n_s_m,
+                f.law.quadratic_n_s2_m2,
+                f.r_squared,
+                f.rows
+            );
+        }
+    }
+    if let Some(w) = asymmetry_warning(json) {
+        eprintln!("warning: {w}");
     }
     if let Some(p) = &json.port {
         crate::say!(

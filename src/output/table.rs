@@ -3,7 +3,9 @@
 
 use super::write_atomic;
 use crate::pipeline::Summary;
-use dynamics::damping::{fit_force_law, DampingRow, DAMPING_CSV_HEADER};
+use dynamics::damping::{
+    fit_force_law, DampingRow, DampingTable, DirectionAsymmetry, DirectionalFit, DAMPING_CSV_HEADER,
+};
 use serde::Serialize;
 use std::path::Path;
 
@@ -105,6 +107,11 @@ pub struct DampingJson {
     pub r_squared: f64,
     /// Rows used by the fit (the converged ones).
     pub fit_rows: usize,
+    /// The law of each flow direction (`forward`, `reverse`: each a fit as above), for a table
+    /// of both directions at two speeds each; `frf`'s describing function uses it.
+    pub force_law_by_direction: Option<DirectionalFit>,
+    /// The two directions' largest difference of c at one |v|, for a table with both.
+    pub direction_asymmetry: Option<DirectionAsymmetry>,
     /// What the absorber dynamics needs of the port (`frf` takes it from here when the model
     /// file has neither `[hydraulic]` nor `[model.absorber]`); null for a plain pipe.
     pub port: Option<PortDynamics>,
@@ -184,6 +191,8 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
     } else {
         None
     };
+    let good_rows: Vec<DampingRow> = good.iter().map(|s| damping_row(s)).collect();
+    let table = DampingTable::new(&good_rows).ok();
     Ok(DampingJson {
         name: first.name.clone(),
         model: first.model.clone(),
@@ -193,6 +202,8 @@ pub fn damping_json(summaries: &[Summary], rho: f64) -> anyhow::Result<DampingJs
         c_quad_n_s2_m2: fit.map_or(0.0, |f| f.law.quadratic_n_s2_m2),
         r_squared: fit.map_or(0.0, |f| f.r_squared),
         fit_rows: fit.map_or(0, |f| f.rows),
+        force_law_by_direction: table.as_ref().and_then(DampingTable::fit_directional),
+        direction_asymmetry: table.as_ref().and_then(DampingTable::direction_asymmetry),
         port: None,
         unconverged_velocities_m_s: summaries
             .iter()

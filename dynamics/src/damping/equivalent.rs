@@ -1,6 +1,8 @@
 //! Equivalent linear damping of the port at a velocity amplitude `V`, three ways.
 //!
-//! 1. [`DampingMethod::DescribingFunction`]: the fitted law's `c_lin + (8 / 3 pi) c_quad V`.
+//! 1. [`DampingMethod::DescribingFunction`]: the fitted law's `c_lin + (8 / 3 pi) c_quad V`;
+//!    for a table of both directions the mean of each direction's own law's
+//!    ([`DirectionalFit`]), since each half cycle runs one direction.
 //! 2. [`DampingMethod::EnergyIntegral`]: the energy per cycle of the tabulated, linearly
 //!    interpolated `F(v)` under `v = V cos(w t)`, equated to that of a linear damper `pi c V^2 / w`:
 //!
@@ -27,7 +29,7 @@
 
 use std::f64::consts::PI;
 
-use crate::damping::law::ForceLawFit;
+use crate::damping::law::{DirectionalFit, ForceLawFit};
 use crate::damping::table::{Branch, DampingTable};
 use crate::error::DynamicsError;
 use crate::interp::{interpolate, TableRange};
@@ -59,6 +61,7 @@ pub struct EquivalentDamping {
 pub struct PortDamper {
     table: DampingTable,
     fit: ForceLawFit,
+    directional: Option<DirectionalFit>,
     method: DampingMethod,
 }
 
@@ -66,7 +69,13 @@ impl PortDamper {
     /// Fit the table's force law and choose a method.
     pub fn new(table: DampingTable, method: DampingMethod) -> Result<Self, DynamicsError> {
         let fit = table.fit()?;
-        Ok(PortDamper { table, fit, method })
+        let directional = table.fit_directional();
+        Ok(PortDamper {
+            table,
+            fit,
+            directional,
+            method,
+        })
     }
 
     /// The table.
@@ -77,6 +86,11 @@ impl PortDamper {
     /// The fitted force law.
     pub fn fit(&self) -> &ForceLawFit {
         &self.fit
+    }
+
+    /// The law per direction, for a table of both.
+    pub fn directional_fit(&self) -> Option<&DirectionalFit> {
+        self.directional.as_ref()
     }
 
     /// The method.
@@ -90,7 +104,10 @@ impl PortDamper {
         let (lo, hi) = self.table.speed_range_m_s();
         let range = TableRange::classify(v, lo, hi);
         let c = match self.method {
-            DampingMethod::DescribingFunction => self.fit.law.describing_function_damping_n_s_m(v),
+            DampingMethod::DescribingFunction => match &self.directional {
+                Some(d) => d.describing_function_damping_n_s_m(v),
+                None => self.fit.law.describing_function_damping_n_s_m(v),
+            },
             DampingMethod::EnergyIntegral => self.energy_integral(v),
             DampingMethod::SeedLookup => {
                 let [fwd, rev] = self.table.branches();
@@ -111,13 +128,17 @@ impl PortDamper {
             let slope = |b: &Branch| (b.force_n[1] - b.force_n[0]) / b.speed_m_s[1];
             return 0.5 * (slope(fwd) + slope(rev));
         }
-        let total = self.branch_integral(fwd, v) + self.branch_integral(rev, v);
+        let (law_fwd, law_rev) = match &self.directional {
+            Some(d) => (d.forward.law, d.reverse.law),
+            None => (self.fit.law, self.fit.law),
+        };
+        let total = self.branch_integral(fwd, v, &law_fwd) + self.branch_integral(rev, v, &law_rev);
         2.0 / (PI * v * v) * total
     }
 
     /// `int_0^V F(s) s / sqrt(V^2 - s^2) ds` for the branch's piecewise-linear `F`, continued by
-    /// the fitted law beyond the last tabulated speed.
-    fn branch_integral(&self, b: &Branch, v: f64) -> f64 {
+    /// `law` (the branch's own fit, or the symmetric one) beyond the last tabulated speed.
+    fn branch_integral(&self, b: &Branch, v: f64, law: &crate::damping::law::ForceLaw) -> f64 {
         let i1 = |s: f64| -(v * v - s * s).max(0.0).sqrt();
         let i2 = |s: f64| {
             let root = (v * v - s * s).max(0.0).sqrt();
@@ -140,7 +161,6 @@ impl PortDamper {
         }
         let last = b.speed_m_s[b.speed_m_s.len() - 1];
         if v > last {
-            let law = &self.fit.law;
             total +=
                 law.linear_n_s_m * (i2(v) - i2(last)) + law.quadratic_n_s2_m2 * (i3(v) - i3(last));
         }

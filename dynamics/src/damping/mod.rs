@@ -52,6 +52,9 @@ impl AmplitudeDamper for PortDamper {
 }
 
 pub use equivalent::{DampingMethod, EquivalentDamping, PortDamper};
-pub use law::{fit_force_law, ForceLaw, ForceLawFit};
+pub use law::{
+    fit_force_law, DirectionAsymmetry, DirectionalFit, ForceLaw, ForceLawFit, ASYMMETRY_TOLERANCE,
+    SYMMETRIC_R_SQUARED_MIN,
+};
 pub use oscillating::{OscillationMap, OscillationPoint};
 pub use table::{DampingRow, DampingTable, SkippedRow, DAMPING_CSV_HEADER};
