@@ -794,3 +794,29 @@ fn force_removes_only_listed_files_and_an_out_holding_the_input_is_refused() {
     assert!(inside.is_file() && model.is_file());
     assert!(!c.join("manifest.json").exists());
 }
+
+#[test]
+fn a_sweep_of_a_mesh_per_velocity_prints_the_range_of_its_cells() {
+    let dir = common::scratch("sets", "cells-range");
+    // mesh.first_cell_yplus: each velocity its own wall cell, so its own mesh.
+    let case = write_case(
+        &dir,
+        "case.toml",
+        &sweep_case(2, 3, 8).replace("[mesh]\n", "[mesh]\nfirst_cell_yplus = 1.0\n"),
+    );
+    let out = dir.join("out");
+    let o = run(&["sweep", s(&case), "--quiet", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cells: Vec<u64> = (0..3)
+        .map(|k| {
+            let t = std::fs::read_to_string(out.join(format!("summary-{k:02}.json"))).unwrap();
+            serde_json::from_str::<serde_json::Value>(&t).unwrap()["cells"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    let (lo, hi) = (cells.iter().min().unwrap(), cells.iter().max().unwrap());
+    assert!(lo < hi, "premise: meshes differ ({cells:?})");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains(&format!("{lo}-{hi} cells")), "{stdout}");
+}

@@ -831,13 +831,21 @@ fn result_iterations(json: &table::DampingJson) -> usize {
 
 /// Prints the table and flags unconverged points and a bore y+ outside the model's valid range.
 pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &Path) {
+    // With a mesh per velocity (mesh.first_cell_yplus) the points ran on different meshes.
+    let (fewest, most) = points.iter().fold((usize::MAX, 0), |(lo, hi), p| {
+        (lo.min(p.cells), hi.max(p.cells))
+    });
+    let cells = if points.is_empty() || fewest == most {
+        format!("{} cells", json.cells)
+    } else {
+        format!("{fewest}-{most} cells (a mesh per velocity)")
+    };
     crate::say!(
-        "{}: {}, {} ends ({}), {} cells",
+        "{}: {}, {} ends ({}), {cells}",
         json.name,
         json.model,
         json.ends,
         case.flow.ends.description(),
-        json.cells
     );
     crate::say!(
         "{:>12} {:>12} {:>12} {:>12} {:>11} {:>12} {:>9}",
