@@ -216,6 +216,7 @@ fn default_job_writes_both_ports_and_the_report() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert_readme_lists_the_files_of(&out);
     // One source for the terminal and the report: every FRF warning the terminal gave is in
     // report.md (the sweeps' own warnings name keys and stay on the terminal).
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -777,4 +778,68 @@ fn an_asymmetric_port_gets_a_law_per_direction_and_a_warning() {
     let dir = scratch("symmetric");
     let (_, err) = two_way_sweep(&dir, 5);
     assert!(!err.contains("directions differ"), "{err}");
+}
+
+/// The README's list of the default job's files (the block whose lines start `out/...: `)
+/// against the files under `out`, point numbers written NN.
+fn assert_readme_lists_the_files_of(out: &Path) {
+    use std::collections::{BTreeMap, BTreeSet};
+    let readme =
+        std::fs::read_to_string(format!("{}/README.md", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut listed: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for line in readme
+        .lines()
+        .filter(|l| l.starts_with("out/") && l.contains(": "))
+    {
+        let (folders, files) = line.split_once(": ").unwrap();
+        let files: BTreeSet<String> = match files.strip_prefix("(the same as ") {
+            Some(other) => listed[&format!("out/{}", other.trim_end_matches(')'))].clone(),
+            None => files.split_whitespace().map(str::to_string).collect(),
+        };
+        for f in folders.split(", ") {
+            let f = if f.starts_with("out/") {
+                f.to_string()
+            } else {
+                format!("out/{f}")
+            };
+            listed.insert(f, files.clone());
+        }
+    }
+    assert!(listed.len() >= 8, "README's file list: {listed:?}");
+    let numbered = |name: &str| {
+        let digits: String = name.chars().filter(char::is_ascii_digit).collect();
+        if name.contains('-')
+            && digits.len() == 2
+            && name
+                .split('-')
+                .nth(1)
+                .is_some_and(|t| t.starts_with(&digits))
+        {
+            name.replacen(&digits, "NN", 1)
+        } else {
+            name.to_string()
+        }
+    };
+    let mut written: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut walk = vec![out.to_path_buf()];
+    while let Some(d) = walk.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if e.file_type().unwrap().is_dir() {
+                walk.push(e.path());
+            } else if !name.starts_with('.') {
+                let rel = d.strip_prefix(out).unwrap().to_string_lossy().into_owned();
+                let key = if rel.is_empty() {
+                    "out/".to_string()
+                } else {
+                    format!("out/{rel}/")
+                };
+                written.entry(key).or_default().insert(numbered(&name));
+            }
+        }
+    }
+    assert_eq!(
+        listed, written,
+        "README's list against the files portdamp run writes"
+    );
 }
