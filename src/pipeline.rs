@@ -122,6 +122,10 @@ pub struct Summary {
     /// True when it lies below `fluid.vapour_pressure`: the liquid would cavitate there and the
     /// single-phase answer does not hold.
     pub cavitates: bool,
+    /// Where dp_total comes from, region by region along the flow, beside the textbook terms of
+    /// the same port; absent for a domain without reservoir gaps (a pipe).
+    #[serde(default)]
+    pub loss_budget: Option<crate::loss_budget::LossBudget>,
     /// Residuals of the last iteration.
     pub final_residuals: Residuals,
     /// Wall-clock time of mesh, set-up and solve, s.
@@ -450,6 +454,16 @@ fn summarise(
         min_absolute_pressure_pa,
         min_pressure_at_m: [if v < 0.0 { z_max - z_low } else { z_low }, r_low],
         cavitates: min_absolute_pressure_pa < case.pressure_level.vapour_pressure_pa,
+        loss_budget: crate::loss_budget::budget(
+            case,
+            v,
+            &crate::loss_budget::SolvedFlow {
+                mesh,
+                flow,
+                mu_face: s.mu_face(),
+                time_mean: sol.convergence == solver::monitor::Convergence::TimeAveraged,
+            },
+        ),
         final_residuals: last,
         wall_seconds: seconds,
     };

@@ -246,6 +246,27 @@ fn default_job_writes_both_ports_and_the_report() {
             "report.md lacks {needle:?}:\n{report}"
         );
     }
+    // Where the loss comes from: each port's budget with its textbook terms, and every region
+    // the sweeps' printout named to redesign.
+    for needle in [
+        "## Where the loss comes from",
+        "| entry lip |",
+        "Rennels sharp-edged contraction",
+        "| exit gap |",
+        "Borda-Carnot exit",
+    ] {
+        assert!(report.contains(needle), "report.md lacks {needle:?}");
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let named: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.contains(" is what moves it"))
+        .filter_map(|l| l.split_once(" m/s ").map(|(_, a)| a))
+        .collect();
+    assert!(!named.is_empty(), "the seed ports' thin gaps are named");
+    for a in named {
+        assert!(report.contains(a), "report.md lacks {a:?}");
+    }
     // The caveats: y+ range, convergence kinds, and why the notch is not at f_a, with the notch
     // of the same model without the port's damper.
     for needle in [

@@ -64,13 +64,24 @@ pub fn flux_weighted_total_pressure(
 ///
 /// `mu_face` is the effective viscosity on each face (a wall function's `mu_w` on walls).
 pub fn wall_force_z(mesh: &FvMesh, flow: &Flow, mu_face: &[f64], kind: PatchKind) -> (f64, f64) {
+    match mesh.mesh.patch(kind) {
+        Some(patch) => wall_force_z_of(mesh, flow, mu_face, patch.faces()),
+        None => (0.0, 0.0),
+    }
+}
+
+/// Axial force of the fluid on the wall `faces` (boundary faces of no-slip walls) over the full
+/// circle, N: (pressure, viscous), as [`wall_force_z`] sums it over a whole patch.
+pub fn wall_force_z_of(
+    mesh: &FvMesh,
+    flow: &Flow,
+    mu_face: &[f64],
+    faces: impl IntoIterator<Item = usize>,
+) -> (f64, f64) {
     let g = &mesh.mesh;
-    let Some(patch) = g.patch(kind) else {
-        return (0.0, 0.0);
-    };
     let ni = mesh.n_internal();
     let (mut fp, mut fv) = (0.0, 0.0);
-    for f in patch.faces() {
+    for f in faces {
         let b = f - ni;
         let o = g.owner[f];
         let s = g.face_area_vector[f];

@@ -60,6 +60,9 @@ struct PortResult {
     /// Range of `dp_inlet / dp_total` over the sweep when the port's inlet has a sharp-edged
     /// contraction and the model is SST, whose loss there is low (README, validation).
     sharp_inlet_share: Option<(f64, f64)>,
+    /// The loss budgets of the fastest sweep point in each direction: (velocity in m/s,
+    /// dp_total in Pa, budget).
+    budgets: Vec<(f64, f64, crate::loss_budget::LossBudget)>,
 }
 
 /// The notch of one FRF of the oscillating-flow comparison.
@@ -272,6 +275,15 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             let [qs, osc]: [WayResult; 2] = ways.try_into().ok().expect("two ways");
             oscillating = Some(([qs, osc], *source));
         }
+        let all_budgets: Vec<(f64, f64, &crate::loss_budget::LossBudget)> = result
+            .points
+            .iter()
+            .filter_map(|p| Some((p.velocity_m_s, p.dp_total_pa, p.loss_budget.as_ref()?)))
+            .collect();
+        let budgets = crate::commands::sweep::fastest_each_way(&all_budgets)
+            .into_iter()
+            .map(|(v, dp, b)| (v, dp, b.clone()))
+            .collect();
         ports.push(PortResult {
             name: case.name.clone(),
             ends: case.flow.ends,
@@ -286,6 +298,7 @@ pub fn run(out: &Path, quiet: bool, existing: Existing) -> anyhow::Result<()> {
             cavitating,
             spread,
             sharp_inlet_share,
+            budgets,
         });
     }
     let runs: Vec<(String, &FrfSweep)> = ports
@@ -427,6 +440,7 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
             }
         }
     }
+    r.push_str(&loss_budgets(ports));
     r.push_str(&model_spread(ports));
     r.push_str("\n## What these numbers rest on\n\n");
     for p in ports {
@@ -498,6 +512,40 @@ fn report(model: &FrfCase, ports: &[PortResult]) -> String {
                 100.0 * lo,
                 100.0 * hi
             ));
+        }
+    }
+    r
+}
+
+/// The loss-budget section of the report: where each port's dp_total comes from at its fastest
+/// point in each direction, beside the textbook terms of the same port.
+fn loss_budgets(ports: &[PortResult]) -> String {
+    let mut r = String::from(
+        "\n## Where the loss comes from\n\nEach port's total-pressure drop split by region along the \
+         flow (entry gap: from the end plug to the port face the flow enters; entry lip: the \
+         contraction and the flow's development in the bore, less the bore's wall friction; bore: \
+         that friction; exit lip: the exit cone; exit gap: from the exit face to the far plug), \
+         beside the textbook term a designer would add up for the same port (docs/method.md, Loss \
+         budget). A region far above its textbook term is the one to redesign.\n",
+    );
+    for p in ports {
+        for (v, dp_total, b) in &p.budgets {
+            r.push_str(&format!(
+                "\n{} port at x' = {v} m/s ({} flow; dp_total {:.4e} Pa, textbook sum {:.4e} Pa, \
+                 {:.2}x):\n\n",
+                p.name,
+                b.flow,
+                dp_total.abs(),
+                b.textbook_sum_pa,
+                dp_total.abs() / b.textbook_sum_pa
+            ));
+            r.push_str(&crate::loss_budget::markdown(b, *dp_total));
+            if let Some(note) = &b.textbook_note {
+                r.push_str(&format!("\nNote: {note}.\n"));
+            }
+            if let Some(a) = crate::loss_budget::advice(b, *dp_total) {
+                r.push_str(&format!("\nAt x' = {v} m/s {a}.\n"));
+            }
         }
     }
     r

@@ -210,6 +210,11 @@ pub fn run(
     let set = RunSet::open(out, "solve", &case.name, text.as_bytes(), existing)?;
     let solved = solve_case(&case, velocity, set.dir(), quiet)?;
     set.finish()?;
+    if let Some(b) = &solved.summary.loss_budget {
+        for line in crate::loss_budget::lines(b, solved.summary.dp_total_pa) {
+            crate::say!("{line}");
+        }
+    }
     if let Some(advice) = regime_advice(&case, &solved.summary) {
         eprintln!("warning: {advice}");
     }

@@ -825,6 +825,23 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
 }
 
 /// The most iterations any point of the sweep ran.
+/// The budgets of the fastest point in each direction, forward first.
+pub fn fastest_each_way<'a>(
+    budgets: &[(f64, f64, &'a crate::loss_budget::LossBudget)],
+) -> Vec<(f64, f64, &'a crate::loss_budget::LossBudget)> {
+    let fastest = |forward: bool| {
+        budgets
+            .iter()
+            .filter(|(v, _, _)| (*v > 0.0) == forward)
+            .max_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
+            .copied()
+    };
+    [fastest(true), fastest(false)]
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
 fn result_iterations(json: &table::DampingJson) -> usize {
     json.rows.iter().map(|r| r.iterations).max().unwrap_or(0)
 }
@@ -913,6 +930,18 @@ pub fn report(case: &Case, points: &[Summary], json: &table::DampingJson, out: &
                 ),
                 None => crate::say!("{:>12.5} no answer", row.row.velocity_m_s),
             }
+        }
+    }
+    let budgets: Vec<(f64, f64, &crate::loss_budget::LossBudget)> = points
+        .iter()
+        .filter_map(|p| Some((p.velocity_m_s, p.dp_total_pa, p.loss_budget.as_ref()?)))
+        .collect();
+    for line in crate::loss_budget::sweep_lines(&budgets) {
+        crate::say!("{line}");
+    }
+    for (v, dp_total, b) in fastest_each_way(&budgets) {
+        if let Some(a) = crate::loss_budget::advice(b, dp_total) {
+            crate::say!("  at v = {v} m/s {a}");
         }
     }
     if json.fit_rows == 0 {

@@ -76,18 +76,7 @@ pub fn blasius(re: f64) -> f64 {
     0.316 * re.powf(-0.25)
 }
 
-/// Rennels (2012) sharp-edged contraction loss on the small-pipe velocity, `beta = d / D`:
-/// `K = 0.0696 (1 - beta^5) lambda^2 + (lambda - 1)^2`,
-/// `lambda = 1 + 0.622 (1 - 0.215 beta^2 - 0.785 beta^5)`.
-pub fn rennels_contraction(beta: f64) -> f64 {
-    let lambda = 1.0 + 0.622 * (1.0 - 0.215 * beta.powi(2) - 0.785 * beta.powi(5));
-    0.0696 * (1.0 - beta.powi(5)) * lambda * lambda + (lambda - 1.0).powi(2)
-}
-
-/// Borda-Carnot sudden-expansion loss on the small-pipe velocity, `sigma = (d / D)^2`.
-pub fn borda_carnot(sigma: f64) -> f64 {
-    (1.0 - sigma).powi(2)
-}
+pub use crate::textbook::{borda_carnot, rennels_contraction};
 
 /// Energy and momentum coefficients (alpha, beta) of the 1/n power-law pipe profile
 /// `u = u_max (1 - r/R)^(1/n)`, from integrating u^3 and u^2 over the section.
@@ -123,11 +112,5 @@ mod tests {
         let (a, b) = power_law_profile_coefficients(1e6);
         assert!((a - 1.0).abs() < 1e-5 && (b - 1.0).abs() < 1e-5);
         assert!((developed_expansion_loss(0.25) - 0.609).abs() < 1e-3);
-    }
-
-    #[test]
-    fn rennels_gives_the_textbook_half_for_a_large_area_ratio() {
-        // beta -> 0 (a pipe entrance from a large reservoir): 0.0696 * 1.622^2 + 0.622^2 = 0.570.
-        assert!((rennels_contraction(0.0) - 0.5700).abs() < 1e-3);
     }
 }
