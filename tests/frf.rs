@@ -864,3 +864,80 @@ fn assert_readme_lists_the_files_of(out: &Path) {
         "README's list against the files portdamp run writes"
     );
 }
+
+/// The numbered labels of the axis whose labels share one coordinate (`by_x`: the y axis, whose
+/// labels share x), as numbers.
+fn axis_labels(numbers: &[(f64, f64, String)], by_x: bool) -> Vec<f64> {
+    let key = |n: &(f64, f64, String)| if by_x { n.0 } else { n.1 };
+    let most = numbers
+        .iter()
+        .map(key)
+        .max_by_key(|k| numbers.iter().filter(|n| key(n) == *k).count());
+    numbers
+        .iter()
+        .filter(|n| Some(key(n)) == most)
+        .map(|n| n.2.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_curves() {
+    let dir = scratch("plots");
+    let table = designer_sweep(&dir, 5);
+    let sweep = table.parent().unwrap().to_path_buf();
+    let model = std::fs::read_to_string(format!(
+        "{}/cases/screen-absorber.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let (code, err, _) = frf(&dir, &model, None);
+    assert_eq!(code, 0, "{err}");
+    // (file, x axis logarithmic, y axis logarithmic)
+    let plots = [
+        (sweep.join("damping-loglog.svg"), true, true),
+        (sweep.join("pressure-drop-loglog.svg"), true, true),
+        (sweep.join("damping.svg"), false, false),
+        (sweep.join("pressure-drop.svg"), false, false),
+        (dir.join("out/force-transmissibility.svg"), false, true),
+        (dir.join("out/alpha11.svg"), false, true),
+    ];
+    for (file, log_x, log_y) in plots {
+        let svg = std::fs::read_to_string(&file).unwrap();
+        let numbers = common::svg_numbers(&svg);
+        for (_, _, text) in &numbers {
+            // As a reader writes a number: no "20000.0", no float noise.
+            assert!(
+                !text.ends_with(".0") && text.len() <= 8,
+                "{}: tick label {text:?}",
+                file.display()
+            );
+        }
+        for (by_x, log) in [(false, log_x), (true, log_y)] {
+            let labels = axis_labels(&numbers, by_x);
+            assert!(
+                labels.len() >= 3,
+                "{}: {} axis numbered at {labels:?} only",
+                file.display(),
+                if by_x { "y" } else { "x" }
+            );
+            // A log axis is numbered between its decades too, so a value can be read off it.
+            if log {
+                assert!(
+                    labels
+                        .iter()
+                        .any(|v| (v.log10() - v.log10().round()).abs() > 1e-6),
+                    "{}: log axis numbered at powers of ten only: {labels:?}",
+                    file.display()
+                );
+            }
+        }
+        let (legend, curves) = common::svg_legend_and_curves(&svg);
+        let legend = legend.unwrap_or_else(|| panic!("{}: no legend", file.display()));
+        assert!(!curves.is_empty(), "{}: no curves", file.display());
+        assert!(
+            !common::crosses(legend, &curves),
+            "{}: the legend {legend:?} covers a curve",
+            file.display()
+        );
+    }
+}

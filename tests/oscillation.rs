@@ -215,6 +215,16 @@ fn oscillate_writes_the_history_the_summary_the_loop_and_the_phases() {
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // The loop's legend lies clear of the loop and the quasi-steady curve.
+    for f in ["loop.svg", "force-history.svg"] {
+        let svg = std::fs::read_to_string(out.join(f)).unwrap();
+        let (legend, curves) = common::svg_legend_and_curves(&svg);
+        let legend = legend.expect("a legend");
+        assert!(
+            !common::crosses(legend, &curves),
+            "{f}: the legend covers a curve"
+        );
+    }
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! a logarithmic axis (A.3-A.4, B.3-B.5, C.3-C.6). Each file is drawn into a temporary sibling and
 //! renamed into place.
 
+use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -38,14 +39,120 @@ pub struct Marks {
 /// Grey of the shaded bands: light enough that the curves over it stay legible.
 const BAND_SHADE: f64 = 0.18;
 
-/// The corner of the plot area where the fewest points lie (in the axes' own scaling, `to_unit`
-/// maps a point to [0, 1]^2), so the legend covers as little of the curves as it can.
-fn emptiest_corner(
+/// Most numbered ticks on an axis of the 800x560 canvas: about 27 pixels apart on the plot's
+/// 440-pixel height, nearly three times the labels' 10-pixel font.
+const MAX_LOG_LABELS: usize = 16;
+
+/// A tick label as a reader writes the number: `20000`, not `20000.0`; `0.25`; `2e-5` and `3e6`
+/// outside 1e-3..1e5, where a plain number would run to many digits.
+pub fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    let trim = |t: String| {
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
+    };
+    if v == 0.0 {
+        "0".to_string()
+    } else if !(1e-3..1e5).contains(&a) {
+        let t = format!("{v:.2e}");
+        let (m, e) = t.split_once('e').unwrap_or((&t, "0"));
+        format!("{}e{e}", trim(m.to_string()))
+    } else {
+        // Six decimals hold every tick of an axis within 1e-3..1e5 and hide float noise.
+        trim(format!("{v:.6}"))
+    }
+}
+
+/// A logarithmic axis over [lo, hi] with the ticks of [`log_ticks`].
+fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
+    let (labelled, light) = log_ticks(lo, hi);
+    (lo..hi)
+        .log_scale()
+        .with_key_points(labelled)
+        .with_light_points(light)
+}
+
+/// Ticks of a logarithmic axis over [lo, hi] (lo > 0): the numbered ones, the densest of the
+/// mantissa sets 1-9, 1-2-3-5, 1-2-5, 1-3 and 1 (then every n-th decade) that gives at most
+/// [`MAX_LOG_LABELS`] numbers, and a light line at every mantissa 1-9 when those are not too many.
+pub fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let within = |v: &f64| *v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9);
+    let decades = |every: i32| -> Vec<f64> {
+        let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+        (a..=b)
+            .filter(|e| e.rem_euclid(every) == 0)
+            .map(|e| 10f64.powi(e))
+            .collect()
+    };
+    let ticks = |mantissas: &[f64], every: i32| -> Vec<f64> {
+        decades(every)
+            .iter()
+            .flat_map(|d| mantissas.iter().map(move |m| m * d))
+            .filter(within)
+            .collect()
+    };
+    let all: Vec<f64> = (1..=9).map(f64::from).collect();
+    let sets: [&[f64]; 5] = [
+        &all,
+        &[1.0, 2.0, 3.0, 5.0],
+        &[1.0, 2.0, 5.0],
+        &[1.0, 3.0],
+        &[1.0],
+    ];
+    let mut labelled = Vec::new();
+    'dense: for every in 1..=100 {
+        for set in sets
+            .iter()
+            .filter(|_| every == 1)
+            .chain(std::iter::once(&sets[4]))
+        {
+            labelled = ticks(set, every);
+            if labelled.len() <= MAX_LOG_LABELS {
+                break 'dense;
+            }
+        }
+    }
+    if labelled.len() < 2 {
+        labelled = vec![lo, hi];
+    }
+    let light = ticks(&all, 1);
+    let light = if light.len() <= 8 * MAX_LOG_LABELS {
+        light
+    } else {
+        Vec::new()
+    };
+    (labelled, light)
+}
+
+/// Height of a legend of `entries` lines as a fraction of the plot area (about 440 of the 560
+/// pixels; a line of the legend takes about 20, its frame 12).
+fn legend_height(entries: usize) -> f64 {
+    ((20 * entries + 12) as f64 / 440.0).clamp(0.12, 0.6)
+}
+
+/// Lines of the legend of `series` with `marks`: one per series, per mark and per distinct band
+/// label, and one for the unconverged points' crosses.
+fn legend_entries(series: &[Series], marks: &Marks) -> usize {
+    let mut bands: Vec<&str> = marks.bands.iter().map(|b| b.1.as_str()).collect();
+    bands.sort_unstable();
+    bands.dedup();
+    let crosses = series.iter().any(|s| s.unconverged.iter().any(|u| *u));
+    series.len() + marks.lines.len() + marks.points.len() + bands.len() + usize::from(crosses)
+}
+
+/// Where the legend goes, and the headroom it needs: the corner whose box (40 % of the width,
+/// [`legend_height`] of the height) no curve crosses, in the axes' own scaling (`to_unit` maps a
+/// point to [0, 1]^2); when every corner holds data, the upper right with the fraction of the
+/// height to add above the data so that the box covers none of it.
+fn legend_place(
     series: &[Series],
+    entries: usize,
     to_unit: impl Fn((f64, f64)) -> Option<(f64, f64)>,
-) -> SeriesLabelPosition {
-    // The legend box takes about 40 % of the width and 30 % of the height of the plot area.
-    let (w, h) = (0.4, 0.3);
+) -> (SeriesLabelPosition, f64) {
+    let (w, h) = (0.4, legend_height(entries));
     let corners = [
         (
             SeriesLabelPosition::UpperRight,
@@ -56,19 +163,37 @@ fn emptiest_corner(
         (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
         (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
     ];
+    // Each curve sampled along its segments, so a sparse sweep's line across a corner counts.
+    let samples: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| {
+            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter_map(&to_unit).collect();
+            let segments: Vec<(f64, f64)> = pts
+                .windows(2)
+                .flat_map(|p| {
+                    (0..16).map(move |k| {
+                        let t = f64::from(k) / 16.0;
+                        (
+                            p[0].0 + t * (p[1].0 - p[0].0),
+                            p[0].1 + t * (p[1].1 - p[0].1),
+                        )
+                    })
+                })
+                .collect();
+            pts.into_iter().chain(segments)
+        })
+        .collect();
     let count = |(x0, x1): (f64, f64), (y0, y1): (f64, f64)| {
-        series
+        samples
             .iter()
-            .flat_map(|s| s.points.iter().copied())
-            .filter_map(&to_unit)
-            .filter(|&(x, y)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y))
+            .filter(|&&(x, y)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y))
             .count()
     };
-    corners
-        .into_iter()
-        .min_by_key(|(_, xs, ys)| count(*xs, *ys))
-        .map(|c| c.0)
-        .unwrap_or(SeriesLabelPosition::UpperRight)
+    match corners.into_iter().find(|(_, xs, ys)| count(*xs, *ys) == 0) {
+        Some(c) => (c.0, 0.0),
+        // A margin of 3 % between the data and the box.
+        None => (SeriesLabelPosition::UpperRight, (h + 0.03).min(0.7)),
+    }
 }
 
 /// [x_min, x_max, y_min, y_max] of the points kept by `keep`; an error when there are none or one
@@ -191,6 +316,12 @@ pub fn line_plot(
     };
     let (xa, xb) = pad(x0, x1);
     let (ya, yb) = pad(y0, y1);
+    let (corner, head) = legend_place(
+        series,
+        legend_entries(series, &Marks::default()),
+        |(x, y)| Some(((x - xa) / (xb - xa), (y - ya) / (yb - ya))),
+    );
+    let yb = ya + (yb - ya) / (1.0 - head);
     atomic_svg(path, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
@@ -202,11 +333,10 @@ pub fn line_plot(
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
         draw_marked_series(&mut chart, series, |_| true)?;
-        let corner = emptiest_corner(series, |(x, y)| {
-            Some(((x - xa) / (xb - xa), (y - ya) / (yb - ya)))
-        });
         draw_legend(&mut chart, corner)
     })
 }
@@ -224,28 +354,29 @@ pub fn loglog_plot(
     let positive = |p: &(f64, f64)| p.0 > 0.0 && p.1 > 0.0;
     let [x0, x1, y0, y1] = bounds(title, series, positive)?;
     let (xa, xb, ya, yb) = (x0 / 1.5, x1 * 1.5, y0 / 2.0, y1 * 2.0);
+    let (lx, ly) = ((xb / xa).ln(), (yb / ya).ln());
+    let (corner, head) = legend_place(
+        series,
+        legend_entries(series, &Marks::default()),
+        |(x, y)| (x > 0.0 && y > 0.0).then(|| ((x / xa).ln() / lx, (y / ya).ln() / ly)),
+    );
+    let yb = ya * (yb / ya).powf(1.0 / (1.0 - head));
     atomic_svg(path, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(90)
-            .build_cartesian_2d((xa..xb).log_scale(), (ya..yb).log_scale())?;
+            .build_cartesian_2d(log_axis(xa, xb), log_axis(ya, yb))?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
-            .x_labels(6)
-            .y_labels(8)
-            .light_line_style(TRANSPARENT)
-            .x_label_formatter(&|v| format!("{v:.0e}"))
-            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .light_line_style(BLACK.mix(0.06))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
         draw_marked_series(&mut chart, series, positive)?;
-        let (lx, ly) = ((xb / xa).ln(), (yb / ya).ln());
-        let corner = emptiest_corner(series, |(x, y)| {
-            (x > 0.0 && y > 0.0).then(|| ((x / xa).ln() / lx, (y / ya).ln() / ly))
-        });
         draw_legend(&mut chart, corner)
     })
 }
@@ -273,20 +404,26 @@ pub fn log_plot_marked(
 ) -> anyhow::Result<()> {
     let [x0, x1, y0, y1] = bounds(title, series, |p| p.1 > 0.0)?;
     let (ya, yb) = (y0 / 2.0, y1 * 2.0);
+    let ly = (yb / ya).ln();
+    let (corner, head) = legend_place(series, legend_entries(series, marks), |(x, y)| {
+        (y > 0.0).then(|| ((x - x0) / (x1 - x0), (y / ya).ln() / ly))
+    });
+    let yb = ya * (yb / ya).powf(1.0 / (1.0 - head));
     atomic_svg(path, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(90)
-            .build_cartesian_2d(x0..x1, (ya..yb).log_scale())?;
+            .build_cartesian_2d(x0..x1, log_axis(ya, yb))?;
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
             .x_labels(12)
-            .y_labels(12)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .light_line_style(BLACK.mix(0.06))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
         // Bands first, so the curves lie over them.
         let mut labelled: Vec<&str> = Vec::new();
@@ -343,10 +480,53 @@ pub fn log_plot_marked(
                 .label(label.clone())
                 .legend(move |(lx, ly)| Circle::new((lx + 10, ly), 5, colour.stroke_width(2)));
         }
-        let ly = (yb / ya).ln();
-        let corner = emptiest_corner(series, |(x, y)| {
-            (y > 0.0).then(|| ((x - x0) / (x1 - x0), (y / ya).ln() / ly))
-        });
         draw_legend(&mut chart, corner)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_written_as_a_reader_writes_the_numbers() {
+        for (v, text) in [
+            (20000.0, "20000"),
+            (0.25, "0.25"),
+            (0.1 + 0.2, "0.3"),
+            (-0.01, "-0.01"),
+            (0.0, "0"),
+            (2e-5, "2e-5"),
+            (3.5e6, "3.5e6"),
+        ] {
+            assert_eq!(tick_label(v), text);
+        }
+    }
+
+    #[test]
+    fn log_axes_are_numbered_between_decades_but_never_crowded() {
+        // A sweep's 0.005-0.1 m/s: 1-2-5 within each decade at least.
+        let (labels, light) = log_ticks(0.0033, 0.15);
+        for v in [0.005, 0.01, 0.02, 0.05, 0.1] {
+            assert!(
+                labels.iter().any(|l| (l / v - 1.0).abs() < 1e-9),
+                "{labels:?}"
+            );
+        }
+        assert!(light.len() >= labels.len());
+        // An FRF's seven decades: at most MAX_LOG_LABELS numbers, some between decades.
+        let (labels, _) = log_ticks(1e-4, 1e3);
+        assert!(
+            labels.len() <= MAX_LOG_LABELS && labels.len() >= 7,
+            "{labels:?}"
+        );
+        assert!(labels
+            .iter()
+            .any(|v| (v.log10() - v.log10().round()).abs() > 1e-6));
+        // Forty decades: every n-th decade, still numbered.
+        let (labels, _) = log_ticks(1e-20, 1e20);
+        assert!((3..=MAX_LOG_LABELS).contains(&labels.len()), "{labels:?}");
+        // Within one decade: every mantissa.
+        assert_eq!(log_ticks(2.5, 8.5).0, vec![3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+    }
 }
