@@ -19,6 +19,9 @@ struct Cli {
     /// validated for (without it such a case is refused as a likely unit slip).
     #[arg(long, global = true)]
     accept_dimensions: bool,
+    /// Write every plot as a PNG beside its SVG too (for reports and slides).
+    #[arg(long, global = true)]
+    png: bool,
 }
 
 #[derive(Subcommand)]
@@ -289,6 +292,12 @@ fn main() -> ExitCode {
     });
     let cli = Cli::parse();
     portdamp::dimensions::accept_implausible(cli.accept_dimensions);
+    if cli.png {
+        if let Err(e) = portdamp::output::png::enable() {
+            eprintln!("error: {e:#}");
+            return ExitCode::from(1);
+        }
+    }
     let result = match cli.command {
         Command::Solve {
             case,

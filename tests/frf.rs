@@ -941,3 +941,36 @@ fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_cu
         );
     }
 }
+
+#[test]
+fn png_writes_each_plot_beside_its_svg_with_its_text_set() {
+    use resvg::tiny_skia::Pixmap;
+    let dir = scratch("png");
+    let model = format!("{}/cases/screen-absorber.toml", env!("CARGO_MANIFEST_DIR"));
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args(["frf", &model, "--png", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, listed) = common::manifest_names(&out);
+    let svgs: Vec<String> = listed
+        .iter()
+        .filter(|n| n.ends_with(".svg"))
+        .cloned()
+        .collect();
+    assert!(!svgs.is_empty());
+    for svg in svgs {
+        let png = svg.replace(".svg", ".png");
+        assert!(listed.contains(&png), "the set lists no {png}");
+        let pixmap = Pixmap::decode_png(&std::fs::read(out.join(&png)).unwrap()).unwrap();
+        // Twice the SVG's 800x560, for slides.
+        assert_eq!((pixmap.width(), pixmap.height()), (1600, 1120), "{png}");
+        // The title is set: dark pixels in its band (the SVG centres it 21 px from the top).
+        let dark = (30..80)
+            .flat_map(|y| (400..1200).map(move |x| (x, y)))
+            .filter(|&(x, y)| pixmap.pixel(x, y).is_some_and(|p| p.red() < 128))
+            .count();
+        assert!(dark > 100, "{png}: {dark} dark pixels in the title band");
+    }
+}

@@ -5,6 +5,7 @@ pub mod frf;
 pub mod history;
 pub mod openfoam;
 pub mod plots;
+pub mod png;
 pub mod run_set;
 pub mod table;
 pub mod vtu;

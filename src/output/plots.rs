@@ -222,7 +222,8 @@ fn bounds(
     ))
 }
 
-/// Draws on an 800x560 white SVG canvas in a temporary sibling of `path`, then renames it.
+/// Draws on an 800x560 white SVG canvas in a temporary sibling of `path`, then renames it;
+/// with `--png` the same plot as a PNG beside it.
 fn atomic_svg(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> anyhow::Result<()>,
@@ -234,7 +235,8 @@ fn atomic_svg(
         draw(&root)?;
         root.present()?;
     }
-    super::write_atomic(path, svg.as_bytes())
+    super::write_atomic(path, svg.as_bytes())?;
+    super::png::write_beside(&svg, &path.with_extension("png"))
 }
 
 /// A chart of this module: an SVG canvas with f64 axes, linear or logarithmic.
