@@ -101,6 +101,30 @@ fn without_comment(value: &str) -> &str {
     value
 }
 
+/// serde's "unknown field `x`, expected one of `a`, `b`, ..." as "unknown field `x`: did you mean
+/// `a`?" when one key of the same table lies within a third of its length in edits (Damerau-
+/// Levenshtein; a typo, not another key); other messages unchanged.
+fn nearest_key(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message.to_string();
+    };
+    let Some((unknown, expected)) = rest.split_once('`') else {
+        return message.to_string();
+    };
+    let nearest = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|k| (strsim::damerau_levenshtein(unknown, k), k))
+        .min();
+    match nearest {
+        Some((d, key)) if d <= (unknown.chars().count() / 3).max(1) => {
+            format!("unknown field `{unknown}`: did you mean `{key}`?")
+        }
+        _ => message.to_string(),
+    }
+}
+
 /// A TOML or schema error of `text` as one message naming the dotted key, the value as written
 /// and what the parser wanted, with its line and column (toml's own message is a multi-line
 /// caret drawing). `file_key` names the file when the error is not at a `key = value` line.
@@ -119,7 +143,7 @@ pub(crate) fn toml_error(file_key: &str, text: &str, e: &toml::de::Error) -> Cas
             &format!("{message} (line {line_no}, column {column})"),
         );
     }
-    let message = e.message().trim().replace('\n', " ");
+    let message = nearest_key(&e.message().trim().replace('\n', " "));
     let Some(at) = e.span().map(|s| s.start.min(text.len())) else {
         return bad(file_key, "(not valid TOML)", &message);
     };

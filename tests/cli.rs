@@ -110,12 +110,18 @@ fn bad_geometry_and_mesh_input_exits_2_naming_the_key() {
         (
             "mesh-key",
             format!("{sudden}\n[mesh]\nfirst_cell_y = 1.0\n"),
-            "mesh.first_cell_y = 1.0: unknown field `first_cell_y`",
+            "mesh.first_cell_y = 1.0: unknown field `first_cell_y`: did you mean `first_cell_yplus`?",
         ),
         (
             "unknown-key",
             sudden.replace("[flow]", "[flow]\nvelocty = 1.0"),
-            "flow.velocty = 1.0: unknown field `velocty`",
+            "flow.velocty = 1.0: unknown field `velocty`: did you mean `velocity`? (line",
+        ),
+        (
+            // A key of another table is no typo of this one: the table's own keys are listed.
+            "other-table-key",
+            sudden.replace("[flow]", "[flow]\nradial_cells = 8"),
+            "flow.radial_cells = 8: unknown field `radial_cells`, expected one of `model`, `velocity`",
         ),
         (
             "wrong-type",
