@@ -243,6 +243,10 @@ enum Command {
         /// directory is refused).
         #[arg(long)]
         force: bool,
+        /// With --map: keep the points an earlier, unfinished map of the same case and drive
+        /// left whole in the output directory (checked by hash) and solve only the rest.
+        #[arg(long, conflicts_with = "force", requires = "map")]
+        resume: bool,
         /// Print no residuals.
         #[arg(long)]
         quiet: bool,
@@ -425,6 +429,7 @@ fn main() -> ExitCode {
             out,
             quiet,
             force,
+            resume,
         } => commands::oscillate::run(
             &case,
             &commands::oscillate::Options {
@@ -440,7 +445,11 @@ fn main() -> ExitCode {
                 amplitudes_m: amplitudes,
                 out,
                 quiet,
-                existing: existing(force),
+                existing: if resume {
+                    Existing::Resume
+                } else {
+                    existing(force)
+                },
             },
         ),
         Command::Run { out, quiet, force } => commands::run::run(&out, quiet, existing(force)),

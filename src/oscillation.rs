@@ -107,7 +107,7 @@ pub const PHASES: usize = 12;
 pub const QUASI_STEADY_FRACTIONS: [f64; 5] = [0.2, 0.4, 0.6, 0.8, 1.0];
 
 /// The figures of one periodic solve, as written to `oscillate.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct OscillationSummary {
     /// Case name.
     pub name: String,
@@ -630,7 +630,7 @@ pub fn stokes_layer_limit(
 }
 
 /// The high-frequency, small-stroke limit of [`stokes_layer_limit`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct StokesLayerLimit {
     /// Equivalent damping, N s/m.
     pub c_eq_n_s_m: f64,

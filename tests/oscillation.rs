@@ -552,3 +552,98 @@ fn oscillate_gives_one_verdict_on_stdout_and_a_line_per_cycle_with_its_energy() 
         );
     }
 }
+
+#[test]
+fn a_map_resumes_the_points_a_killed_run_finished_and_only_those() {
+    let port = &battery::designer_ports(battery::SEED, battery::PORTS)[1];
+    let text = port.case_toml(&Point::laminar_closed(1));
+    let case = Case::from_toml(&text).unwrap();
+    let g = drive(&case, 1.5, 5.0, 16);
+    let dir = common::scratch("oscillation", "map-resume");
+    let file = dir.join("case.toml");
+    std::fs::write(&file, &text).unwrap();
+    // Four points: two waves on two threads, so a kill after the first leaves work undone.
+    let command = |out: &std::path::Path, steps: &str| {
+        let mut c = Command::new(BIN);
+        c.args(["oscillate", file.to_str().unwrap(), "--map", "--quiet"])
+            .args([
+                "--no-quasi-steady",
+                "--cycles",
+                "4",
+                "--steps-per-cycle",
+                steps,
+            ])
+            .arg(format!(
+                "--frequencies={},{}",
+                g.frequency_hz,
+                2.0 * g.frequency_hz
+            ))
+            .arg(format!(
+                "--amplitudes={},{}",
+                g.amplitude_m,
+                2.0 * g.amplitude_m
+            ))
+            .args(["--out", out.to_str().unwrap()]);
+        c
+    };
+    let run = |c: &mut Command| {
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let whole = dir.join("whole");
+    run(&mut command(&whole, "16"));
+    // The same map killed (SIGKILL) as soon as its first point is written.
+    let out = dir.join("map");
+    let mut child = command(&out, "16")
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let written = || {
+        std::fs::read_dir(out.join("points")).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().join("oscillate.json").is_file())
+            })
+            .count()
+        })
+    };
+    while written() == 0 && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !out.join("manifest.json").exists(),
+        "the map ended before the kill"
+    );
+    let kept = written();
+    assert!((1..4).contains(&kept), "{kept} points written at the kill");
+    let err = run(command(&out, "16").arg("--resume"));
+    assert!(
+        err.contains(&format!("resume: {kept} of 4 point(s) kept")),
+        "{err}"
+    );
+    // The points solved again are those the whole run had (the solve is deterministic).
+    assert_eq!(
+        std::fs::read_to_string(out.join("map.csv")).unwrap(),
+        std::fs::read_to_string(whole.join("map.csv")).unwrap()
+    );
+    let (complete, names) = common::manifest_names(&out);
+    assert!(complete);
+    let points = names
+        .iter()
+        .filter(|n| n.starts_with("points/") && n.ends_with("/oscillate.json"))
+        .count();
+    assert_eq!(points, 4, "{names:?}");
+    // No temporary of the killed writer is left in the points' folders.
+    for d in std::fs::read_dir(out.join("points")).unwrap() {
+        for f in std::fs::read_dir(d.unwrap().path()).unwrap() {
+            let name = f.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.contains(".tmp-"), "left behind: {name}");
+        }
+    }
+    // Another drive keeps nothing of the earlier map.
+    let err = run(command(&out, "20").arg("--resume"));
+    assert!(err.contains("resume: 0 of 4 point(s) kept"), "{err}");
+}

@@ -11,6 +11,7 @@ use crate::progress::CycleProgress;
 use anyhow::Context;
 use dynamics::DampingTable;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -134,7 +135,7 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
     let result = oscillation::oscillate(&case, &drive, table.as_ref(), |e| progress.update(e))?;
     progress.finish();
     let s = &result.summary;
-    write_point(&o.out, &case, &result, table.as_ref(), true)?;
+    write_point(&o.out, &case, &result, table.as_ref(), true, None)?;
     set.finish()?;
     crate::say!("{} {}", case.name, describe(s));
     warn(&case, s);
@@ -292,6 +293,94 @@ struct PointJson<'a> {
     summary: &'a OscillationSummary,
     /// Energy of each cycle, J.
     cycle_energy_j: &'a [f64],
+    /// A map point's key ([`map_point_key`]): `--map --resume` keeps the point only when it is
+    /// the same.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    point_sha256: Option<&'a str>,
+    /// SHA-256 of the point's other files as written with this summary.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    files_sha256: BTreeMap<String, String>,
+}
+
+/// A map point's `oscillate.json` as `--map --resume` reads it back.
+#[derive(serde::Deserialize)]
+struct KeptPoint {
+    #[serde(flatten)]
+    summary: OscillationSummary,
+    #[serde(default)]
+    point_sha256: String,
+    #[serde(default)]
+    files_sha256: BTreeMap<String, String>,
+}
+
+/// The key of a map point: what its answer depends on (the program, the case file, the model
+/// it ran with, the drive and the steady table its quasi-steady figures come from).
+fn map_point_key(
+    case_text: &str,
+    case: &Case,
+    g: &Oscillation,
+    table: Option<&DampingTable>,
+) -> String {
+    let rows: Vec<String> = table.map_or(Vec::new(), |t| {
+        t.rows()
+            .iter()
+            .map(|r| {
+                format!(
+                    "{:016x}:{:016x}",
+                    r.velocity_m_s.to_bits(),
+                    r.force_z_n.to_bits()
+                )
+            })
+            .collect()
+    });
+    crate::output::run_set::sha256_hex(
+        format!(
+            "portdamp {}\n{case_text}\nmodel {}\nfrequency {:016x} amplitude {:016x} steps {} \
+             cycles {} outer {:016x} {}\ntable {}\n",
+            env!("CARGO_PKG_VERSION"),
+            case.flow.model.name(),
+            g.frequency_hz.to_bits(),
+            g.amplitude_m.to_bits(),
+            g.steps_per_cycle,
+            g.max_cycles,
+            g.outer_tolerance.to_bits(),
+            g.outer_correctors,
+            rows.join(",")
+        )
+        .as_bytes(),
+    )
+}
+
+/// The folder of a map point, relative to the map's.
+fn map_point_dir(g: &Oscillation) -> String {
+    format!("points/f{}-x{:.4e}", g.frequency_hz, g.amplitude_m)
+}
+
+/// The summary of the map point in `dir` (relative to `set`'s folder) that `--map --resume`
+/// keeps: its oscillate.json and the files it lists are the earlier run's, whole, and its key is
+/// `key`; the files are adopted into the set.
+fn kept_point(set: &RunSet, dir: &str, key: &str) -> Option<OscillationSummary> {
+    let json = format!("{dir}/oscillate.json");
+    let previous = set.previous();
+    let text = previous
+        .contains(&json)
+        .then(|| std::fs::read_to_string(set.dir().join(&json)).ok())??;
+    let point: KeptPoint = serde_json::from_str(&text).ok()?;
+    let whole = !point.files_sha256.is_empty()
+        && point.files_sha256.iter().all(|(f, sha)| {
+            let name = format!("{dir}/{f}");
+            previous.contains(&name)
+                && crate::output::run_set::hash_file(&set.dir().join(&name))
+                    .is_ok_and(|(now, _)| now == *sha)
+        });
+    if !(whole && point.point_sha256 == key) {
+        return None;
+    }
+    set.adopt(&json);
+    for f in point.files_sha256.keys() {
+        set.adopt(&format!("{dir}/{f}"));
+    }
+    Some(point.summary)
 }
 
 /// Header of `history.csv`.
@@ -306,6 +395,7 @@ fn write_point(
     r: &Oscillated,
     table: Option<&DampingTable>,
     fields: bool,
+    key: Option<&str>,
 ) -> anyhow::Result<()> {
     let s = &r.summary;
     let mut text = String::from(HISTORY_HEADER);
@@ -325,13 +415,6 @@ fn write_point(
         )?;
     }
     write_atomic(&dir.join("history.csv"), text.as_bytes())?;
-    output::write_json(
-        &dir.join("oscillate.json"),
-        &PointJson {
-            summary: s,
-            cycle_energy_j: &r.cycle_energy_j,
-        },
-    )?;
     let last = &r.records[r.records.len() - s.steps_per_cycle..];
     let mut lp: Vec<(f64, f64)> = last.iter().map(|x| (x.velocity_m_s, x.force_z_n)).collect();
     lp.push(lp[0]);
@@ -397,7 +480,28 @@ fn write_point(
         }
         output::vtu::write_pvd(&dir.join("phases.pvd"), &entries)?;
     }
-    Ok(())
+    // The summary last, with the hashes of what it was written with: a whole oscillate.json
+    // means whole files beside it.
+    let mut files_sha256 = BTreeMap::new();
+    if key.is_some() {
+        let mut names = vec!["history.csv", "loop.svg", "force-history.svg"];
+        if output::png::wanted() {
+            names.extend(["loop.png", "force-history.png"]);
+        }
+        for name in names {
+            let (sha, _) = crate::output::run_set::hash_file(&dir.join(name))?;
+            files_sha256.insert(name.to_string(), sha);
+        }
+    }
+    output::write_json(
+        &dir.join("oscillate.json"),
+        &PointJson {
+            summary: s,
+            cycle_energy_j: &r.cycle_energy_j,
+            point_sha256: key,
+            files_sha256,
+        },
+    )
 }
 
 /// `map.json`.
@@ -488,11 +592,36 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
         .map(|g| g.amplitude_m * 2.0 * std::f64::consts::PI * g.frequency_hz)
         .collect();
     let table = quasi_steady_table(case, o, &speeds)?;
-    // Points run in parallel; each linear solve stays on its own thread (as in a sweep).
+    let keys: Vec<String> = grid
+        .iter()
+        .map(|g| map_point_key(case_text, case, g, table.as_ref()))
+        .collect();
+    let mut summaries: Vec<Option<OscillationSummary>> = if o.existing == Existing::Resume {
+        grid.iter()
+            .zip(&keys)
+            .map(|(g, key)| kept_point(&set, &map_point_dir(g), key))
+            .collect()
+    } else {
+        vec![None; grid.len()]
+    };
+    let todo: Vec<usize> = (0..grid.len())
+        .filter(|&i| summaries[i].is_none())
+        .collect();
+    if o.existing == Existing::Resume {
+        eprintln!(
+            "resume: {} of {} point(s) kept from the earlier run, {} to solve",
+            grid.len() - todo.len(),
+            grid.len(),
+            todo.len()
+        );
+    }
+    // Points run in parallel, each written as it ends, so a killed map keeps what it finished;
+    // each linear solve stays on its own thread (as in a sweep).
     solver::linear::use_single_thread();
-    let results: Vec<Oscillated> = grid
+    let solved: Vec<(usize, OscillationSummary)> = todo
         .par_iter()
-        .map(|g| {
+        .map(|&i| {
+            let g = &grid[i];
             let r = oscillation::oscillate(case, g, table.as_ref(), |_| {})?;
             if !o.quiet {
                 eprintln!(
@@ -503,23 +632,22 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                     describe(&r.summary)
                 );
             }
-            Ok(r)
+            let dir = o.out.join(map_point_dir(g));
+            write_point(&dir, case, &r, table.as_ref(), false, Some(&keys[i]))?;
+            Ok((i, r.summary))
         })
         .collect::<anyhow::Result<_>>()?;
-    for r in &results {
-        let s = &r.summary;
-        let dir = o
-            .out
-            .join("points")
-            .join(format!("f{}-x{:.4e}", s.frequency_hz, s.amplitude_m));
-        write_point(&dir, case, r, table.as_ref(), false)?;
+    for (i, s) in solved {
+        summaries[i] = Some(s);
+    }
+    let results: Vec<OscillationSummary> = summaries.into_iter().flatten().collect();
+    for s in &results {
         warn(case, s);
     }
     let mut text = String::from(MAP_HEADER);
     text.push('\n');
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.6e}"));
-    for r in &results {
-        let s = &r.summary;
+    for s in &results {
         writeln!(
             text,
             "{},{:.6e},{:.4},{:.4},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.4e},{},{}",
@@ -553,7 +681,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                     .unwrap_or(case.outline.z_max()),
                 density_kg_m3: case.fluid.density_kg_m3,
             },
-            points: results.iter().map(|r| &r.summary).collect(),
+            points: results.iter().collect(),
             wall_seconds: start.elapsed().as_secs_f64(),
         },
     )?;
@@ -566,13 +694,11 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                     label: format!("{tag} X = {x:.3e} m"),
                     points: results
                         .iter()
-                        .map(|r| &r.summary)
                         .filter(|s| s.amplitude_m == x)
                         .filter_map(|s| y(s).map(|v| (s.frequency_hz, v)))
                         .collect(),
                     unconverged: results
                         .iter()
-                        .map(|r| &r.summary)
                         .filter(|s| s.amplitude_m == x && y(s).is_some())
                         .map(|s| !s.cycles_repeat)
                         .collect(),
