@@ -469,18 +469,19 @@ fn frf_refuses_tables_no_port_gives_and_warns_of_a_notch_out_of_range() {
 /// A three-velocity laminar sweep of designer port `i` of the battery generator (not a seed
 /// port) into `dir/sweep`; its damping.csv.
 fn designer_sweep(dir: &Path, i: usize) -> PathBuf {
+    designer_sweep_at(dir, i, &[0.5, 1.0, 1.5])
+}
+
+/// [`designer_sweep`] at `factors` of the port's laminar velocity (negative: reverse flow).
+fn designer_sweep_at(dir: &Path, i: usize, factors: &[f64]) -> PathBuf {
     use portdamp::validate::battery::{self, Point};
     let port = &battery::designer_ports(battery::SEED, battery::PORTS)[i];
     let point = Point::laminar_closed(i);
     let v = port.velocity(&point);
+    let list: Vec<String> = factors.iter().map(|f| format!("{:.8}", f * v)).collect();
     let case = port.case_toml(&point).replace(
         "[flow]\n",
-        &format!(
-            "[flow]\nvelocities = [{:.8}, {:.8}, {:.8}]\n",
-            0.5 * v,
-            v,
-            1.5 * v
-        ),
+        &format!("[flow]\nvelocities = [{}]\n", list.join(", ")),
     ) + "[mesh]\nradial_cells = 8\n";
     std::fs::write(dir.join("sweep.toml"), case).unwrap();
     let out = dir.join("sweep");
@@ -883,7 +884,7 @@ fn axis_labels(numbers: &[(f64, f64, String)], by_x: bool) -> Vec<f64> {
 #[test]
 fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_curves() {
     let dir = scratch("plots");
-    let table = designer_sweep(&dir, 5);
+    let table = designer_sweep_at(&dir, 5, &[-1.0, -0.5, 0.5, 1.0]);
     let sweep = table.parent().unwrap().to_path_buf();
     let model = std::fs::read_to_string(format!(
         "{}/cases/screen-absorber.toml",
@@ -932,6 +933,29 @@ fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_cu
             }
         }
         let (legend, curves) = common::svg_legend_and_curves(&svg);
+        // Nothing was solved at rest: no line joins the two directions across x' = 0.
+        if !log_x && file.starts_with(&sweep) {
+            let row = numbers
+                .iter()
+                .map(|n| n.1)
+                .max_by_key(|y| numbers.iter().filter(|n| n.1 == *y).count());
+            let zero = numbers
+                .iter()
+                .find(|n| n.2 == "0" && Some(n.1) == row)
+                .map(|n| n.0)
+                .expect("an x label at 0");
+            for c in &curves {
+                for s in c.windows(2) {
+                    assert!(
+                        (s[0].0 - zero) * (s[1].0 - zero) >= 0.0,
+                        "{}: a line crosses x' = 0 from {:?} to {:?}",
+                        file.display(),
+                        s[0],
+                        s[1]
+                    );
+                }
+            }
+        }
         let legend = legend.unwrap_or_else(|| panic!("{}: no legend", file.display()));
         assert!(!curves.is_empty(), "{}: no curves", file.display());
         assert!(

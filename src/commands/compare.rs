@@ -65,6 +65,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, existing: Existing) -> anyhow::Result<(
             .iter()
             .map(|(n, rows)| Series {
                 line_only: false,
+                gap_at_zero: true,
                 label: n.clone(),
                 points: rows.iter().map(|r| (r[0], r[i])).collect(),
                 unconverged: rows.iter().map(|r| r[4] == 0.0).collect(),

@@ -292,6 +292,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
         runs.iter()
             .map(|(label, s)| Series {
                 line_only: false,
+                gap_at_zero: false,
                 unconverged: Vec::new(),
                 label: label.clone(),
                 points: s
@@ -333,6 +334,7 @@ pub fn plot(out: &Path, runs: &[(String, &FrfSweep)]) -> anyhow::Result<()> {
                 .iter()
                 .map(|(label, s)| Series {
                     line_only: false,
+                    gap_at_zero: false,
                     unconverged: Vec::new(),
                     label: label.clone(),
                     points: (0..s.frequency_hz.len())

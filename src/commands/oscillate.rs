@@ -420,6 +420,7 @@ fn write_point(
     lp.push(lp[0]);
     let mut series = vec![Series {
         line_only: false,
+        gap_at_zero: false,
         label: format!(
             "CFD, last cycle ({} Hz, X = {:.3e} m)",
             s.frequency_hz, s.amplitude_m
@@ -437,6 +438,7 @@ fn write_point(
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
         series.push(Series {
             line_only: false,
+            gap_at_zero: false,
             label: "steady table F(U)".to_string(),
             points: rows,
             unconverged: Vec::new(),
@@ -456,6 +458,7 @@ fn write_point(
         "port force F_z [N]",
         &[Series {
             line_only: false,
+            gap_at_zero: false,
             label: "F_z".to_string(),
             points: r.records.iter().map(|x| (x.time_s, x.force_z_n)).collect(),
             unconverged: Vec::new(),
@@ -691,6 +694,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                 .iter()
                 .map(|&x| Series {
                     line_only: false,
+                    gap_at_zero: false,
                     label: format!("{tag} X = {x:.3e} m"),
                     points: results
                         .iter()

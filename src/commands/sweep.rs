@@ -417,6 +417,7 @@ pub fn plot_sweep(
 ) -> anyhow::Result<()> {
     let series = |label: &str, f: &dyn Fn(&Summary) -> f64| Series {
         line_only: false,
+        gap_at_zero: true,
         label: label.to_string(),
         points: s.iter().map(|p| (p.velocity_m_s, f(p))).collect(),
         unconverged: s.iter().map(|p| !p.converged).collect(),
@@ -451,6 +452,7 @@ pub fn plot_sweep(
                     .collect();
                 Some(Series {
                     line_only: true,
+                    gap_at_zero: false,
                     label: format!("{label}{side}"),
                     unconverged: vec![false; points.len()],
                     points,
@@ -494,6 +496,7 @@ pub fn plot_sweep(
     // Log-log: |value| against |x'|, forward and reverse apart.
     let direction = |label: &str, sign: f64, f: &dyn Fn(&Summary) -> f64| Series {
         line_only: false,
+        gap_at_zero: false,
         label: label.to_string(),
         points: s
             .iter()

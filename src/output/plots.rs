@@ -19,6 +19,9 @@ pub struct Series {
     pub unconverged: Vec<bool>,
     /// A line without markers (a fit drawn through many points).
     pub line_only: bool,
+    /// No line between neighbouring points on opposite sides of x = 0: a sweep's two
+    /// directions, where nothing was solved at rest.
+    pub gap_at_zero: bool,
 }
 
 const COLOURS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
@@ -256,12 +259,22 @@ where
     for (i, s) in series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(&keep).collect();
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+        // The line in runs: broken between neighbours on opposite sides of x = 0 when asked.
+        let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+        for p in &pts {
+            match runs.last_mut() {
+                Some(run) if !(s.gap_at_zero && run[run.len() - 1].0 * p.0 < 0.0) => run.push(*p),
+                _ => runs.push(vec![*p]),
+            }
+        }
+        for (k, run) in runs.into_iter().enumerate() {
+            let drawn = chart.draw_series(LineSeries::new(run, colour.stroke_width(2)))?;
+            if k == 0 {
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+        }
         if !s.line_only {
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
         }
