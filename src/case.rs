@@ -821,6 +821,58 @@ impl Case {
         }
     }
 
+    /// The mesh of `outline` (this case's, or its mirror image for reverse flow) with `controls`;
+    /// a mesh refused as too large names the case length where most of its cells lie.
+    pub fn build_mesh(
+        &self,
+        outline: &Outline,
+        controls: &MeshControls,
+        mirrored: bool,
+    ) -> anyhow::Result<geometry::Mesh> {
+        geometry::Mesh::build(outline, controls).map_err(|e| match e {
+            geometry::GeometryError::TooManyCells {
+                cells,
+                max,
+                z_m,
+                share_percent,
+                ..
+            } => {
+                let z_max = self.outline.z_max();
+                let mid = 0.5 * (z_m[0] + z_m[1]);
+                let mid = if mirrored { z_max - mid } else { mid };
+                let (key, length) = self.length_at(mid);
+                bad(
+                    key,
+                    format!("{length} m"),
+                    &format!(
+                        "the mesh would hold {cells:.3e} cells (at most {max}), {share_percent:.0} % \
+                         of them along this length: shorten it, lower mesh.radial_cells or raise \
+                         mesh.aspect_ratio"
+                    ),
+                )
+                .into()
+            }
+            e => e.into(),
+        })
+    }
+
+    /// The case key of the length of the domain part holding axial position `z_m` (case
+    /// coordinates), with that length, m.
+    fn length_at(&self, z_m: f64) -> (&'static str, f64) {
+        let z_max = self.outline.z_max();
+        match (self.kind, self.outline.port_z) {
+            (GeometryKind::Port | GeometryKind::Profile, Some([a, _])) if z_m < a => {
+                ("geometry.upstream_length", a)
+            }
+            (GeometryKind::Port | GeometryKind::Profile, Some([_, b])) if z_m > b => {
+                ("geometry.downstream_length", z_max - b)
+            }
+            (GeometryKind::Port, Some([a, b])) => ("geometry.port_length", b - a),
+            (GeometryKind::Profile, Some([a, b])) => ("geometry.wall", b - a),
+            _ => ("geometry.length", z_max),
+        }
+    }
+
     /// Bulk velocity in the narrowest section for a reservoir velocity `v`, m/s (continuity).
     pub fn port_velocity(&self, v: f64) -> f64 {
         v * (self.inlet_diameter_m / self.port_diameter_m).powi(2)

@@ -2,7 +2,6 @@
 //! mesh of the case and the measured scaling of BENCHMARKS.md section 3.
 
 use crate::case::Case;
-use geometry::Mesh;
 
 /// Wall time of one SIMPLE iteration on the 9 756-cell seed mesh, s (BENCHMARKS.md section 3,
 /// k-epsilon, machine 2's default repeats).
@@ -38,7 +37,7 @@ pub fn estimate(case: &Case, solves: usize, parallel: usize) -> anyhow::Result<E
         .velocity
         .or(case.flow.velocities.first().copied())
         .unwrap_or(1.0);
-    let mesh = Mesh::build(&case.outline, &case.mesh_controls(v))?;
+    let mesh = case.build_mesh(&case.outline, &case.mesh_controls(v), false)?;
     let cells = mesh.n_cells();
     let per_iteration =
         SECONDS_PER_ITERATION_AT_REFERENCE * (cells as f64 / REFERENCE_CELLS).powf(TIME_EXPONENT);

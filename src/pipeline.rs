@@ -201,7 +201,7 @@ pub fn build_solver(case: &Case, v: f64) -> anyhow::Result<(SimpleSolver, bool)>
     } else {
         case.outline.clone()
     };
-    let mesh = Mesh::build(&outline, &case.mesh_controls(v))?;
+    let mesh = case.build_mesh(&outline, &case.mesh_controls(v), mirrored)?;
     quality::check(&mesh, &outline).map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
     Ok((solver_on_mesh(case, mesh, v.abs())?, mirrored))
 }

@@ -580,3 +580,38 @@ fn messages_name_the_key_at_fault_and_quote_long_values_short() {
         "{err}"
     );
 }
+
+#[test]
+fn a_mesh_too_large_to_be_meant_names_the_length_that_makes_it() {
+    // Accepted as dimensions, a 1000 m gap still makes a mesh of some 1e8 cells: the message
+    // names the gap, in either direction of flow, not only the mesh controls.
+    let sudden = seed("seed-sudden.toml");
+    for (key, text) in [
+        (
+            "geometry.upstream_length",
+            sudden.replace("upstream_length = 0.0027", "upstream_length = 1000.0"),
+        ),
+        (
+            "geometry.downstream_length",
+            sudden.replace("downstream_length = 0.0027", "downstream_length = 1000.0"),
+        ),
+    ] {
+        for velocity in ["0.05", "-0.05"] {
+            let dir = scratch("too-many-cells");
+            let case = dir.join("case.toml");
+            std::fs::write(&case, &text).unwrap();
+            let o = Command::new(BIN)
+                .args(["--accept-dimensions", "solve", case.to_str().unwrap()])
+                .args(["--velocity", velocity, "--quiet", "--out"])
+                .arg(dir.join("out"))
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{err}");
+            assert!(
+                err.contains(&format!("{key} = 1000 m: the mesh would hold")),
+                "{velocity}: {err}"
+            );
+        }
+    }
+}

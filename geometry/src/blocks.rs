@@ -453,7 +453,7 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
         .iter()
         .map(|bs| bs.iter().map(|&b| find(&mut parent, b)).collect())
         .collect();
-    let estimate: f64 = cols
+    let per_column: Vec<f64> = cols
         .iter()
         .enumerate()
         .map(|(c, col)| {
@@ -463,18 +463,22 @@ pub fn mesh_blocks(outline: &Outline, controls: &MeshControls) -> Result<BlockMe
                 .sum();
             n_z * n_r
         })
-        .sum();
+        .collect();
+    let estimate: f64 = per_column.iter().sum();
     if estimate > MAX_CELLS as f64 {
-        return Err(GeometryError::range(
-            "mesh",
-            format!(
-                "{estimate:.3e} cells (radial_cells = {}, aspect_ratio = {})",
-                controls.radial_cells, controls.aspect_ratio
-            ),
-            &format!(
-                "at most {MAX_CELLS} cells: lower mesh.radial_cells or raise mesh.aspect_ratio"
-            ),
-        ));
+        let (largest, cells) = per_column
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or((0, 0.0), |(c, n)| (c, *n));
+        return Err(GeometryError::TooManyCells {
+            cells: estimate,
+            max: MAX_CELLS,
+            radial_cells: controls.radial_cells,
+            aspect_ratio: controls.aspect_ratio,
+            z_m: cols[largest].z,
+            share_percent: 100.0 * cells / estimate,
+        });
     }
 
     let mut points: Vec<[f64; 2]> = Vec::new();

@@ -16,6 +16,29 @@ pub enum GeometryError {
         /// What is allowed, in words.
         allowed: String,
     },
+    /// The mesh would hold more cells than any case is meant to (or memory holds).
+    #[error(
+        "mesh = {cells:.3e} cells (radial_cells = {radial_cells}, aspect_ratio = {aspect_ratio}): \
+         at most {max} cells, {share_percent:.0} % of them between z = {z0_m} and {z1_m} m: lower \
+         mesh.radial_cells, raise mesh.aspect_ratio or shorten that part",
+        z0_m = z_m[0],
+        z1_m = z_m[1]
+    )]
+    TooManyCells {
+        /// The estimated cell count.
+        cells: f64,
+        /// The most a mesh may hold.
+        max: usize,
+        /// The controls it was asked with.
+        radial_cells: usize,
+        /// The controls it was asked with.
+        aspect_ratio: f64,
+        /// Axial extent of the columns holding the most cells, m (the outline's segment
+        /// between two of its vertices' z).
+        z_m: [f64; 2],
+        /// Their share of the cells, %.
+        share_percent: f64,
+    },
     /// The port wall polyline crosses itself or runs backwards in z.
     #[error("{key}: {reason}")]
     BadProfile {

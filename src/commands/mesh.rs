@@ -6,7 +6,7 @@ use crate::commands::solve::read_case_text;
 use crate::output::run_set::{Existing, RunSet};
 use crate::output::vtu::{write_vtu, CellField};
 use anyhow::Context;
-use geometry::{quality, Mesh};
+use geometry::quality;
 use std::path::Path;
 
 fn velocity_of(case: &crate::case::Case) -> Option<f64> {
@@ -32,7 +32,7 @@ pub fn run(case_path: &Path, out: &Path, existing: Existing) -> anyhow::Result<(
             .into())
         }
     };
-    let mesh = Mesh::build(&case.outline, &controls)?;
+    let mesh = case.build_mesh(&case.outline, &controls, false)?;
     let q = quality::check(&mesh, &case.outline)
         .map_err(|e| anyhow::anyhow!("mesh check failed: {e}"))?;
     crate::say!(
