@@ -47,7 +47,8 @@ pub struct LossBudget {
 pub struct Region {
     /// "entry gap", "entry lip", "bore", "exit lip" or "exit gap", along the flow.
     pub region: String,
-    /// Axial extent in the case's coordinates, m (increasing).
+    /// Axial extent in the case's coordinates, m (increasing). The entry lip's takes in the
+    /// bore's: its loss is that from its face to the bore's far end less the bore's friction.
     pub z_m: [f64; 2],
     /// Total-pressure loss of the region, Pa.
     pub loss_pa: f64,
@@ -161,10 +162,12 @@ pub fn budget(case: &Case, v: f64, solved: &SolvedFlow) -> Option<LossBudget> {
         p0_bore_end.1 - p0_face_out.1,
         p0_face_out.1 - p0_out,
     ];
-    let extents = [[0.0, z0], [z0, za], [za, zb], [zb, z1], [z1, shape.z_max]];
+    // The entry lip's loss is that from its face to the bore's end less the bore's friction:
+    // its extent takes in the bore, where the vena contracta mixes out.
+    let extents = [[0.0, z0], [z0, zb], [za, zb], [zb, z1], [z1, shape.z_max]];
     let q = 0.5 * rho * case.port_velocity(v).powi(2);
     let re = case.port_reynolds(v);
-    let terms = textbook_terms(&shape, re);
+    let terms = textbook_terms(&shape, re, case.kind == GeometryKind::Profile);
     let keys = changed_by(case.kind, reverse);
     let names = ["entry gap", "entry lip", "bore", "exit lip", "exit gap"];
     let regions: Vec<Region> = (0..5)
@@ -207,7 +210,14 @@ pub fn budget(case: &Case, v: f64, solved: &SolvedFlow) -> Option<LossBudget> {
 
 /// The textbook coefficient (on the bore's dynamic pressure) and its description for each of
 /// the five regions, at port Reynolds number `re`.
-fn textbook_terms(s: &Shape, re: f64) -> [(f64, String); 5] {
+fn textbook_terms(s: &Shape, re: f64, drawn: bool) -> [(f64, String); 5] {
+    // A drawn wall's ends are taken as a straight cone between them.
+    let as_drawn = if drawn {
+        " (a straight cone through the drawn wall's ends)"
+    } else {
+        ""
+    };
+    let f = darcy_friction(re);
     let beta = s.r_bore / s.big_r;
     let [z0, z1] = s.faces;
     let [za, zb] = s.bore;
@@ -223,18 +233,21 @@ fn textbook_terms(s: &Shape, re: f64) -> [(f64, String); 5] {
         let depth = s.r_entry - s.r_bore;
         let angle = 2.0 * (depth / (za - z0)).atan().to_degrees();
         let c_b = depth / (s.big_r - s.r_bore);
-        let k = textbook::bevelled_contraction(beta, c_b, angle);
+        // With the cone wall's own friction, as Rennels' conical contraction adds it.
+        let cone_friction =
+            f * (1.0 - (s.r_bore / s.r_entry).powi(4)) / (8.0 * (0.5 * angle.to_radians()).sin());
+        let k = textbook::bevelled_contraction(beta, c_b, angle) + cone_friction;
         (
             k,
             format!(
-                "Rennels bevelled contraction ({angle:.0} deg included, C_B {c_b:.2}), K = {k:.3}"
+                "Rennels bevelled contraction ({angle:.0} deg included, C_B {c_b:.2}) with its \
+                 cone's friction{as_drawn}, K = {k:.3}"
             ),
         )
     } else {
         let k = textbook::rennels_contraction(beta);
         (k, format!("Rennels sharp-edged contraction, K = {k:.3}"))
     };
-    let f = darcy_friction(re);
     let l_over_d = (zb - za) / (2.0 * s.r_bore);
     let law = if re < 2300.0 {
         "Hagen-Poiseuille 64/Re"
@@ -251,7 +264,8 @@ fn textbook_terms(s: &Shape, re: f64) -> [(f64, String); 5] {
         (
             k,
             format!(
-                "Rennels conical diffuser ({angle:.0} deg included, to d = {:.4} m), K = {k:.3}",
+                "Rennels conical diffuser ({angle:.0} deg included, to d = {:.4} m{as_drawn}), \
+                 K = {k:.3}",
                 2.0 * s.r_exit
             ),
         )
@@ -302,24 +316,45 @@ fn changed_by(kind: GeometryKind, reverse: bool) -> [&'static str; 5] {
     }
 }
 
-/// The region to redesign: the one whose loss lies furthest above its textbook term, when that
-/// excess is over [`NOTABLE_EXCESS`] of `dp_total_pa`.
+/// The part of the port to redesign: of the entry (gap and lip), the bore and the exit (lip and
+/// gap), the one whose loss lies furthest above its textbook terms, when that excess is over
+/// [`NOTABLE_EXCESS`] of `dp_total_pa`. A gap and its lip go together: a fitting's loss falls on
+/// both sides of its face plane (a diffuser's mixing past its mouth, a thin gap's contraction
+/// inside the lip), so neither alone is compared with its textbook term.
 pub fn advice(b: &LossBudget, dp_total_pa: f64) -> Option<String> {
     let dp_total_pa = dp_total_pa.abs();
-    let r = b
-        .regions
+    let parts: [(&str, &[usize]); 3] = [
+        ("entry gap and lip", &[0, 1]),
+        ("bore", &[2]),
+        ("exit lip and gap", &[3, 4]),
+    ];
+    let (name, loss, textbook, terms, keys) = parts
         .iter()
-        .max_by(|x, y| (x.loss_pa - x.textbook_pa).total_cmp(&(y.loss_pa - y.textbook_pa)))?;
-    let excess = r.loss_pa - r.textbook_pa;
+        .filter(|(_, members)| members.iter().all(|&i| i < b.regions.len()))
+        .map(|(name, members)| {
+            let regions: Vec<&Region> = members.iter().map(|&i| &b.regions[i]).collect();
+            let terms: Vec<&str> = regions
+                .iter()
+                .filter(|r| r.textbook_pa > 0.0)
+                .map(|r| r.textbook.as_str())
+                .collect();
+            let mut keys: Vec<&str> = regions.iter().map(|r| r.changed_by.as_str()).collect();
+            keys.dedup();
+            (
+                *name,
+                regions.iter().map(|r| r.loss_pa).sum::<f64>(),
+                regions.iter().map(|r| r.textbook_pa).sum::<f64>(),
+                terms.join("; "),
+                keys.join(" or "),
+            )
+        })
+        .max_by(|x, y| (x.1 - x.2).total_cmp(&(y.1 - y.2)))?;
+    let excess = loss - textbook;
     (excess > NOTABLE_EXCESS * dp_total_pa).then(|| {
         format!(
-            "the {} carries {:.0} % of dp_total, {:.3e} Pa above its textbook term ({}): {} is \
-             what moves it",
-            r.region,
-            100.0 * r.loss_pa / dp_total_pa,
-            excess,
-            r.textbook,
-            r.changed_by
+            "the {name} carry {:.0} % of dp_total, {excess:.3e} Pa above the textbook ({terms}): \
+             changing {keys} is what moves it",
+            100.0 * loss / dp_total_pa,
         )
     })
 }

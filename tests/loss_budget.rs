@@ -52,14 +52,18 @@ fn expected_coefficients(p: &DesignerPort, reverse: bool) -> [f64; 5] {
     let f = darcy_friction(p.reynolds_turbulent);
     let k_entry = match entry {
         End::Sudden => rennels_contraction(d / big_d),
+        // Rennels' bevel with the cone wall's friction (his conical contraction's term).
         End::Cone {
             half_angle_deg,
             mouth_diameter_m,
-        } => bevelled_contraction(
-            d / big_d,
-            (mouth_diameter_m - d) / (big_d - d),
-            2.0 * half_angle_deg,
-        ),
+        } => {
+            bevelled_contraction(
+                d / big_d,
+                (mouth_diameter_m - d) / (big_d - d),
+                2.0 * half_angle_deg,
+            ) + f * (1.0 - (d / mouth_diameter_m).powi(4))
+                / (8.0 * half_angle_deg.to_radians().sin())
+        }
     };
     let bore = p.port_length_m - cone_length(p.inlet) - cone_length(p.outlet);
     let (k_exit_lip, mouth) = match exit {
@@ -110,21 +114,67 @@ fn the_budget_adds_up_to_dp_total_and_sets_the_drawn_ports_textbook_terms_beside
                     r.textbook
                 );
             }
-            // The entry gap lies at the end the flow comes from: z = 0 forward (the case file
-            // gives lengths to a micrometre).
-            let faces = [
-                port.upstream_length_m,
-                port.upstream_length_m + port.port_length_m,
-            ];
-            let entry_face = if reverse { faces[1] } else { faces[0] };
-            let gap = &b.regions[0];
-            let at = |z: f64| (z - entry_face).abs() < 1e-6;
-            assert!(
-                at(gap.z_m[0]) || at(gap.z_m[1]),
-                "{} reverse {reverse}: entry gap at {:?} m, entry face at {entry_face} m",
-                port.name,
-                gap.z_m
-            );
+            // The regions in the case's coordinates, along the flow: the entry gap at the end the
+            // flow comes from (the case file gives lengths to a micrometre).
+            let cone = |e: End| match e {
+                End::Sudden => 0.0,
+                End::Cone {
+                    half_angle_deg,
+                    mouth_diameter_m,
+                } => {
+                    0.5 * (mouth_diameter_m - port.port_diameter_m)
+                        / half_angle_deg.to_radians().tan()
+                }
+            };
+            let up = port.upstream_length_m;
+            let body = [up, up + port.port_length_m];
+            let end = body[1] + port.downstream_length_m;
+            let bore = [body[0] + cone(port.inlet), body[1] - cone(port.outlet)];
+            let (expected, keys): ([[f64; 2]; 5], [&str; 5]) = if reverse {
+                (
+                    [
+                        [body[1], end],
+                        [bore[0], body[1]],
+                        bore,
+                        [body[0], bore[0]],
+                        [0.0, up],
+                    ],
+                    [
+                        "geometry.downstream_length",
+                        "geometry.outlet",
+                        "geometry.port_length, geometry.port_diameter",
+                        "geometry.inlet",
+                        "geometry.upstream_length",
+                    ],
+                )
+            } else {
+                (
+                    [
+                        [0.0, up],
+                        [body[0], bore[1]],
+                        bore,
+                        [bore[1], body[1]],
+                        [body[1], end],
+                    ],
+                    [
+                        "geometry.upstream_length",
+                        "geometry.inlet",
+                        "geometry.port_length, geometry.port_diameter",
+                        "geometry.outlet",
+                        "geometry.downstream_length",
+                    ],
+                )
+            };
+            for ((r, z), key) in b.regions.iter().zip(expected).zip(keys) {
+                assert!(
+                    (r.z_m[0] - z[0]).abs() < 2e-6 && (r.z_m[1] - z[1]).abs() < 2e-6,
+                    "{} reverse {reverse} {}: at {:?} m, the port has it at {z:?} m",
+                    port.name,
+                    r.region,
+                    r.z_m
+                );
+                assert_eq!(r.changed_by, key, "{} reverse {reverse}", port.name);
+            }
         }
     }
 }
