@@ -469,11 +469,12 @@ fn frf_refuses_tables_no_port_gives_and_warns_of_a_notch_out_of_range() {
 /// A three-velocity laminar sweep of designer port `i` of the battery generator (not a seed
 /// port) into `dir/sweep`; its damping.csv.
 fn designer_sweep(dir: &Path, i: usize) -> PathBuf {
-    designer_sweep_at(dir, i, &[0.5, 1.0, 1.5])
+    designer_sweep_at(dir, i, &[0.5, 1.0, 1.5]).0
 }
 
-/// [`designer_sweep`] at `factors` of the port's laminar velocity (negative: reverse flow).
-fn designer_sweep_at(dir: &Path, i: usize, factors: &[f64]) -> PathBuf {
+/// [`designer_sweep`] at `factors` of the port's laminar velocity (negative: reverse flow):
+/// (its damping.csv, the sweep's stderr).
+fn designer_sweep_at(dir: &Path, i: usize, factors: &[f64]) -> (PathBuf, String) {
     use portdamp::validate::battery::{self, Point};
     let port = &battery::designer_ports(battery::SEED, battery::PORTS)[i];
     let point = Point::laminar_closed(i);
@@ -490,8 +491,9 @@ fn designer_sweep_at(dir: &Path, i: usize, factors: &[f64]) -> PathBuf {
         .args(["--out", out.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    out.join("damping.csv")
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    (out.join("damping.csv"), err)
 }
 
 /// The model file `model` with its `[hydraulic]` table replaced by `port` (damping.json's
@@ -672,28 +674,7 @@ fn a_notch_on_extrapolated_spring_data_is_flagged_and_its_band_shaded() {
 /// A laminar sweep of designer port `i` at +-0.5, 1 and 1.5 times its laminar velocity into
 /// `dir/sweep`: (its damping.csv, the sweep's stderr).
 fn two_way_sweep(dir: &Path, i: usize) -> (PathBuf, String) {
-    use portdamp::validate::battery::{self, Point};
-    let port = &battery::designer_ports(battery::SEED, battery::PORTS)[i];
-    let point = Point::laminar_closed(i);
-    let v = port.velocity(&point);
-    let list: Vec<String> = [-1.5, -1.0, -0.5, 0.5, 1.0, 1.5]
-        .iter()
-        .map(|k| format!("{:.8}", k * v))
-        .collect();
-    let case = port.case_toml(&point).replace(
-        "[flow]\n",
-        &format!("[flow]\nvelocities = [{}]\n", list.join(", ")),
-    ) + "[mesh]\nradial_cells = 8\n";
-    std::fs::write(dir.join("sweep.toml"), case).unwrap();
-    let out = dir.join("sweep");
-    let o = Command::new(BIN)
-        .args(["sweep", dir.join("sweep.toml").to_str().unwrap(), "--quiet"])
-        .args(["--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(o.status.success(), "{err}");
-    (out.join("damping.csv"), err)
+    designer_sweep_at(dir, i, &[-1.5, -1.0, -0.5, 0.5, 1.0, 1.5])
 }
 
 /// `(c_lin, c_quad)` of the least-squares `F = c_lin v + c_quad v|v|` through `rows` (v, F),
@@ -884,7 +865,7 @@ fn axis_labels(numbers: &[(f64, f64, String)], by_x: bool) -> Vec<f64> {
 #[test]
 fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_curves() {
     let dir = scratch("plots");
-    let table = designer_sweep_at(&dir, 5, &[-1.0, -0.5, 0.5, 1.0]);
+    let (table, _) = designer_sweep_at(&dir, 5, &[-1.0, -0.5, 0.5, 1.0]);
     let sweep = table.parent().unwrap().to_path_buf();
     let model = std::fs::read_to_string(format!(
         "{}/cases/screen-absorber.toml",
