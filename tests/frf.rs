@@ -896,6 +896,13 @@ fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_cu
         }
         for (by_x, log) in [(false, log_x), (true, log_y)] {
             let labels = axis_labels(&numbers, by_x);
+            // A tick at zero reads 0, not the axis' float noise (6.94e-18).
+            let top = labels.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(
+                labels.iter().all(|v| *v == 0.0 || v.abs() > 1e-6 * top),
+                "{}: {labels:?}",
+                file.display()
+            );
             assert!(
                 labels.len() >= 3,
                 "{}: {} axis numbered at {labels:?} only",
@@ -938,6 +945,16 @@ fn plots_number_their_log_axes_between_decades_round_and_keep_legends_off_the_cu
             }
         }
         let legend = legend.unwrap_or_else(|| panic!("{}: no legend", file.display()));
+        // One entry per thing drawn: no label twice.
+        let mut entries: Vec<String> = common::svg_texts(&svg)
+            .into_iter()
+            .filter(|t| t.0 > legend[0] && t.0 < legend[2] && t.1 > legend[1] && t.1 < legend[3])
+            .map(|t| t.2)
+            .collect();
+        let n = entries.len();
+        entries.sort();
+        entries.dedup();
+        assert_eq!(entries.len(), n, "{}: legend {entries:?}", file.display());
         assert!(!curves.is_empty(), "{}: no curves", file.display());
         assert!(
             !common::crosses(legend, &curves),

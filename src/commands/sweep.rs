@@ -427,6 +427,7 @@ pub fn plot_sweep(
         let Some(fit) = fit else {
             return Vec::new();
         };
+        // One law on both sides is one legend entry, on the first side drawn.
         let sides: Vec<(f64, (f64, f64), &str)> = match fit {
             FittedLaw::Odd(c) => vec![(1.0, c, ""), (-1.0, c, "")],
             FittedLaw::ByDirection { forward, reverse } => {
@@ -443,7 +444,8 @@ pub fn plot_sweep(
                     .collect();
                 let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = speeds.iter().copied().fold(0.0, f64::max);
-                if speeds.is_empty() {
+                // A side swept at one speed (or none) has no range to draw a law over.
+                if speeds.is_empty() || hi <= lo {
                     return None;
                 }
                 let points: Vec<(f64, f64)> = (0..=100)
@@ -457,6 +459,13 @@ pub fn plot_sweep(
                     unconverged: vec![false; points.len()],
                     points,
                 })
+            })
+            .enumerate()
+            .map(|(k, mut s)| {
+                if k > 0 && matches!(fit, FittedLaw::Odd(_)) {
+                    s.label.clear();
+                }
+                s
             })
             .collect()
     };

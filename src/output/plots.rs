@@ -10,7 +10,7 @@ use std::path::Path;
 
 /// One named line of (x, y) points.
 pub struct Series {
-    /// Legend label.
+    /// Legend label (empty: no legend entry, a continuation of the series before).
     pub label: String,
     /// Points.
     pub points: Vec<(f64, f64)>,
@@ -67,6 +67,12 @@ pub fn tick_label(v: f64) -> String {
         // Six decimals hold every tick of an axis within 1e-3..1e5 and hide float noise.
         trim(format!("{v:.6}"))
     }
+}
+
+/// [`tick_label`] of a tick on a linear axis spanning `span`: a tick a billionth of the span from
+/// zero is zero (the axis' own float noise, `6.94e-18` for 0 on a -0.05..0.05 axis).
+fn linear_tick_label(v: f64, span: f64) -> String {
+    tick_label(if v.abs() < 1e-9 * span.abs() { 0.0 } else { v })
 }
 
 /// A logarithmic axis over [lo, hi] with the ticks of [`log_ticks`].
@@ -136,14 +142,15 @@ fn legend_height(entries: usize) -> f64 {
     ((20 * entries + 12) as f64 / 440.0).clamp(0.12, 0.6)
 }
 
-/// Lines of the legend of `series` with `marks`: one per series, per mark and per distinct band
-/// label, and one for the unconverged points' crosses.
+/// Lines of the legend of `series` with `marks`: one per labelled series, per mark and per
+/// distinct band label, and one for the unconverged points' crosses.
 fn legend_entries(series: &[Series], marks: &Marks) -> usize {
     let mut bands: Vec<&str> = marks.bands.iter().map(|b| b.1.as_str()).collect();
     bands.sort_unstable();
     bands.dedup();
     let crosses = series.iter().any(|s| s.unconverged.iter().any(|u| *u));
-    series.len() + marks.lines.len() + marks.points.len() + bands.len() + usize::from(crosses)
+    let labelled = series.iter().filter(|s| !s.label.is_empty()).count();
+    labelled + marks.lines.len() + marks.points.len() + bands.len() + usize::from(crosses)
 }
 
 /// Where the legend goes, and the headroom it needs: the corner whose box (40 % of the width,
@@ -256,8 +263,13 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
+    // An unlabelled series continues the one before it, in its colour.
+    let mut colour_index = 0;
     for (i, s) in series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
+        if i > 0 && !s.label.is_empty() {
+            colour_index += 1;
+        }
+        let colour = COLOURS[colour_index % COLOURS.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(&keep).collect();
         // The line in runs: broken between neighbours on opposite sides of x = 0 when asked.
         let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
@@ -269,7 +281,7 @@ where
         }
         for (k, run) in runs.into_iter().enumerate() {
             let drawn = chart.draw_series(LineSeries::new(run, colour.stroke_width(2)))?;
-            if k == 0 {
+            if k == 0 && !s.label.is_empty() {
                 drawn.label(s.label.clone()).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
@@ -348,8 +360,8 @@ pub fn line_plot(
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
-            .x_label_formatter(&|v| tick_label(*v))
-            .y_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| linear_tick_label(*v, xb - xa))
+            .y_label_formatter(&|v| linear_tick_label(*v, yb - ya))
             .draw()?;
         draw_marked_series(&mut chart, series, |_| true)?;
         draw_legend(&mut chart, corner)
@@ -437,7 +449,7 @@ pub fn log_plot_marked(
             .y_desc(y_label)
             .x_labels(12)
             .light_line_style(BLACK.mix(0.06))
-            .x_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| linear_tick_label(*v, x1 - x0))
             .y_label_formatter(&|v| tick_label(*v))
             .draw()?;
         // Bands first, so the curves lie over them.

@@ -51,18 +51,24 @@ fn tags<'a>(svg: &'a str, kind: &str) -> Vec<&'a str> {
         .collect()
 }
 
-/// The numbered tick labels of a plotters SVG plot: (x, y, text) of every `<text>` whose text
-/// parses as a number, in pixels.
-pub fn svg_numbers(svg: &str) -> Vec<(f64, f64, String)> {
+/// Every `<text>` of a plotters SVG plot: (x, y, text), in pixels.
+pub fn svg_texts(svg: &str) -> Vec<(f64, f64, String)> {
     svg.match_indices("<text ")
         .filter_map(|(i, _)| {
             let open = &svg[i..i + svg[i..].find('>')?];
             let body = svg[i + open.len() + 1..].split("</text>").next()?.trim();
-            body.parse::<f64>().ok()?;
             let x = attribute(open, "x")?.parse().ok()?;
             let y = attribute(open, "y")?.parse().ok()?;
             Some((x, y, body.to_string()))
         })
+        .collect()
+}
+
+/// The numbered tick labels of a plotters SVG plot: the [`svg_texts`] that parse as numbers.
+pub fn svg_numbers(svg: &str) -> Vec<(f64, f64, String)> {
+    svg_texts(svg)
+        .into_iter()
+        .filter(|t| t.2.parse::<f64>().is_ok())
         .collect()
 }
 
