@@ -694,6 +694,29 @@ fn least_squares_law(rows: &[(f64, f64)]) -> (f64, f64) {
 }
 
 #[test]
+fn an_asymmetric_table_with_one_reverse_speed_is_warned_of_its_odd_law() {
+    // Designer port 2 (a 58-degree entry cone, a sudden exit) swept once in reverse: no law of
+    // its own for that direction, so the warning says the odd law is used and what to sweep.
+    let dir = scratch("asymmetric-one-reverse");
+    let (table, err) = designer_sweep_at(&dir, 2, &[-1.0, 0.5, 1.0]);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(table.with_file_name("damping.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(json["force_law_by_direction"].is_null());
+    let a = &json["direction_asymmetry"];
+    assert!(
+        a["relative_difference"].as_f64().unwrap() > 0.1,
+        "premise: the directions differ: {a}"
+    );
+    assert!(
+        err.contains("the two flow directions differ")
+            && err.contains("sweep at least two speeds in each direction"),
+        "{err}"
+    );
+}
+
+#[test]
 fn an_asymmetric_port_gets_a_law_per_direction_and_a_warning() {
     // Designer port 2: a 58-degree entry cone and a sudden exit.
     let dir = scratch("asymmetric");

@@ -666,7 +666,15 @@ fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
 /// [`dynamics::damping::SYMMETRIC_R_SQUARED_MIN`].
 pub fn asymmetry_warning(json: &table::DampingJson) -> Option<String> {
     use dynamics::damping::{ASYMMETRY_TOLERANCE, SYMMETRIC_R_SQUARED_MIN};
-    json.force_law_by_direction.as_ref()?;
+    // Only a table of both directions forces one law on two.
+    let way = |forward: bool| {
+        json.rows
+            .iter()
+            .any(|r| (r.row.velocity_m_s > 0.0) == forward)
+    };
+    if !(way(true) && way(false)) || json.fit_rows == 0 {
+        return None;
+    }
     let a = json.direction_asymmetry;
     let apart = a.is_some_and(|a| a.relative_difference > ASYMMETRY_TOLERANCE);
     if !apart && json.r_squared >= SYMMETRIC_R_SQUARED_MIN {
@@ -681,10 +689,16 @@ pub fn asymmetry_warning(json: &table::DampingJson) -> Option<String> {
             100.0 * a.relative_difference
         )
     });
+    let remedy = if json.force_law_by_direction.is_some() {
+        "frf's describing function uses each direction's own law (above, and \
+         force_law_by_direction in damping.json)"
+    } else {
+        "a direction swept at fewer than two speeds gets no law of its own, so frf uses this odd \
+         law: sweep at least two speeds in each direction"
+    };
     Some(format!(
         "the two flow directions differ: {at}the one odd law c_lin v + c_quad v|v| fits both with \
-         r^2 = {:.4}; frf's describing function uses each direction's own law (above, and \
-         force_law_by_direction in damping.json)",
+         r^2 = {:.4}; {remedy}",
         json.r_squared
     ))
 }
