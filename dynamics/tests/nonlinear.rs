@@ -279,9 +279,9 @@ fn velocity_outside_the_table_is_flagged_not_hidden() {
     assert_eq!((w.0, w.1), (false, Some((largest, 0.01))));
     assert!(
         w.2.contains(&format!("up to {largest:.3e} m/s at "))
-            && w.2.contains("where the table's highest is 1.000e-2")
+            && w.2.contains("where the range's highest is 1.000e-2")
             // A plain table's range does not move with the frequency: no frequency after it.
-            && w.2.contains("the damping table's 1.000e-3..1.000e-2 m/s (up to")
+            && w.2.contains("the damping table cover, 1.000e-3..1.000e-2 m/s (up to")
             && !w.2.contains("down to"),
         "{}",
         w.2
@@ -324,7 +324,7 @@ fn a_velocity_below_the_table_is_named_as_the_smallest_amplitude() {
     let text = w.to_string();
     assert!(
         text.contains(&format!("down to {smallest:.3e} m/s at "))
-            && text.contains("where the table's lowest is 1.000e2"),
+            && text.contains("where the range's lowest is 1.000e2"),
         "{text}"
     );
 }

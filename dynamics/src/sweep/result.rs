@@ -234,7 +234,7 @@ impl std::fmt::Display for SweepWarning {
                 // Name the values outside, not the range's other end.
                 let name = |o: &OutsideTable, side: &str| {
                     format!(
-                        "{side} {:.3e} m/s at {:.3} Hz, where the table's {} is {:.3e}",
+                        "{side} {:.3e} m/s at {:.3} Hz, where the range's {} is {:.3e}",
                         o.amplitude_m_s,
                         o.frequency_hz,
                         if side == "down to" { "lowest" } else { "highest" },
@@ -249,7 +249,8 @@ impl std::fmt::Display for SweepWarning {
                 write!(
                     f,
                     "at {points} frequencies between {first_hz:.3} and {last_hz:.3} Hz the damper \
-                     velocity amplitude lies outside the damping table's {lo:.3e}..{hi:.3e} m/s{at} ({}): \
+                     velocity amplitude lies outside the speeds both flow directions of the damping \
+                     table cover, {lo:.3e}..{hi:.3e} m/s{at} ({}): \
                      the table's end values were extrapolated",
                     offenders.join("; ")
                 )
