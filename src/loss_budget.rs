@@ -264,7 +264,7 @@ fn textbook_terms(s: &Shape, re: f64, drawn: bool) -> [(f64, String); 5] {
         (
             k,
             format!(
-                "Rennels conical diffuser ({angle:.0} deg included, to d = {:.4} m{as_drawn}), \
+                "Rennels conical diffuser ({angle:.0} deg included, to d = {:.4} m){as_drawn}, \
                  K = {k:.3}",
                 2.0 * s.r_exit
             ),
