@@ -84,13 +84,7 @@ pub const SPREAD_CYCLES: usize = 4;
 
 /// The spread of the last [`SPREAD_CYCLES`] cycle energies relative to the last one.
 fn energy_spread(energies: &[f64]) -> Option<f64> {
-    let last = energies.get(energies.len().checked_sub(SPREAD_CYCLES)?..)?;
-    let (lo, hi) = last
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &e| {
-            (lo.min(e), hi.max(e))
-        });
-    Some((hi - lo) / last[SPREAD_CYCLES - 1].abs().max(1e-300))
+    solver::periodic::energy_spread(energies, SPREAD_CYCLES)
 }
 
 /// Relaxation of a step's outer iterations before the last, momentum and turbulence alike (the
@@ -337,6 +331,7 @@ pub fn oscillate(
         relax_u: OUTER_RELAXATION,
         relax_turbulence: OUTER_RELAXATION,
         probe_planes_m: o.probe_planes_m,
+        spread_cycles: SPREAD_CYCLES,
     };
     let solution = solver
         .solve_periodic(flow, &controls, |t| drive(case, &mesh, o, t), observe)

@@ -47,6 +47,10 @@ pub struct PeriodicControls {
     pub relax_turbulence: f64,
     /// Two axial positions (m) whose face planes' static pressure difference each step records.
     pub probe_planes_m: Option<[f64; 2]>,
+    /// The last this many cycles' energies must also lie within `energy_tolerance` of the last
+    /// one's before the loop ends (0: the repeat test alone): the stop is the verdict, so a flow
+    /// still settling from its start runs on rather than ending as "not periodic".
+    pub spread_cycles: usize,
 }
 
 impl PeriodicControls {
@@ -246,7 +250,13 @@ impl SimpleSolver {
                 last_phase_flows = std::mem::take(&mut phase_flows);
                 period_cycles =
                     repeat_period(&signatures, controls.min_cycles, controls.energy_tolerance);
-                if period_cycles.is_some() {
+                let energies: Vec<f64> = signatures.iter().map(|c| c.energy_j).collect();
+                let spread_ok = energy_spread(&energies, controls.spread_cycles)
+                    .is_none_or(|d| d <= controls.energy_tolerance);
+                // Too few cycles for the spread: the loop runs on while it may reach them.
+                let spread_due = signatures.len() < controls.spread_cycles
+                    && controls.spread_cycles <= controls.max_cycles;
+                if period_cycles.is_some() && spread_ok && !spread_due {
                     break;
                 }
             }
@@ -375,6 +385,21 @@ impl CycleSignature {
     }
 }
 
+/// The spread (largest less smallest) of the last `n` of `energies` relative to the last one;
+/// `None` with fewer than `n` (or `n` = 0).
+pub fn energy_spread(energies: &[f64], n: usize) -> Option<f64> {
+    if n == 0 {
+        return None;
+    }
+    let last = energies.get(energies.len().checked_sub(n)?..)?;
+    let (lo, hi) = last
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &e| {
+            (lo.min(e), hi.max(e))
+        });
+    Some((hi - lo) / last[n - 1].abs().max(1e-300))
+}
+
 /// The cycles after which `cycles` (one per cycle, the last the newest) repeat to the relative
 /// tolerance `tol`, after at least `min_cycles` of them: 1 when each of the last two agrees with
 /// the one before it, 2 when each of the last two agrees with the one two cycles before it (a
@@ -412,6 +437,17 @@ mod tests {
                 force_sin_n: -a,
             })
             .collect()
+    }
+
+    #[test]
+    fn the_energy_spread_is_over_the_last_cycles_only() {
+        // A start-up cycle 10 % off, then settled: spread over the last four holds the start-up,
+        // over the last two not; too few cycles give none.
+        let e = [1.1, 1.001, 1.0, 1.0];
+        assert!((energy_spread(&e, 4).unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(energy_spread(&e, 2), Some(0.0));
+        assert_eq!(energy_spread(&e, 5), None);
+        assert_eq!(energy_spread(&e, 0), None);
     }
 
     #[test]
