@@ -82,9 +82,10 @@ pub const OUTER_CORRECTORS: usize = 20;
 /// Cycles over which `cycle_energy_spread` is taken: two pairs of an alternating sequence.
 pub const SPREAD_CYCLES: usize = 4;
 
-/// The spread of the last [`SPREAD_CYCLES`] cycle energies relative to the last one.
+/// The spread of the last [`SPREAD_CYCLES`] cycle energies after the start-up cycle, relative to
+/// the last one ([`solver::periodic::settled_spread`]).
 fn energy_spread(energies: &[f64]) -> Option<f64> {
-    solver::periodic::energy_spread(energies, SPREAD_CYCLES)
+    solver::periodic::settled_spread(energies, SPREAD_CYCLES)
 }
 
 /// Relaxation of a step's outer iterations before the last, momentum and turbulence alike (the
@@ -146,12 +147,13 @@ pub struct OscillationSummary {
     /// Relative change of the dissipated energy over the last cycle.
     pub cycle_energy_change: Option<f64>,
     /// Spread (largest less smallest, over the last cycle's) of the dissipated energy over the
-    /// last [`SPREAD_CYCLES`] cycles, when that many ran: how far cycles that do not repeat (the
-    /// vortices shed at the lips meeting those of the cycle before) scatter, and so by how much
-    /// their c_eq is uncertain.
+    /// last [`SPREAD_CYCLES`] cycles after the first (the start-up from rest), or as many as ran
+    /// after it: how far cycles that do not repeat (the vortices shed at the lips meeting those of
+    /// the cycle before) scatter, and so by how much their c_eq is uncertain.
     pub cycle_energy_spread: Option<f64>,
-    /// The one verdict: the cycles repeated (`cycles_repeat`) and the last [`SPREAD_CYCLES`]
-    /// cycles' energy spreads no more than [`ENERGY_TOLERANCE`] (when that many ran).
+    /// The one verdict: the cycles repeated (`cycles_repeat`) and, for a flow repeating every
+    /// cycle, their `cycle_energy_spread` is no more than [`ENERGY_TOLERANCE`] (a period-2 flow's
+    /// spread is its alternation); the loop runs until it holds or the cycles run out.
     pub periodic: bool,
     /// Energy the port force takes out of the relative motion per cycle (over `figure_cycles`), J.
     pub dissipated_energy_j: f64,
@@ -387,7 +389,8 @@ pub fn oscillate(
         cycle_energy_change: solution.cycle_energy_change,
         cycle_energy_spread: energy_spread(&solution.cycle_energy_j),
         periodic: solution.repeating
-            && energy_spread(&solution.cycle_energy_j).is_none_or(|d| d <= ENERGY_TOLERANCE),
+            && (solution.period_cycles == Some(2)
+                || energy_spread(&solution.cycle_energy_j).is_none_or(|d| d <= ENERGY_TOLERANCE)),
         dissipated_energy_j: energy,
         c_eq_n_s_m: c_eq,
         force_mean_n: hf.mean,

@@ -512,14 +512,17 @@ fn oscillate_gives_one_verdict_on_stdout_and_a_line_per_cycle_with_its_energy() 
         .iter()
         .map(|e| e.as_f64().unwrap())
         .collect();
-    // The verdict from the cycles themselves: repeated, and the last 4 cycles' energies within
-    // 0.5 % of the last one's.
-    let last4 = &energies[energies.len().saturating_sub(4)..];
+    // The verdict from the cycles themselves: repeated, and the last 4 cycles' energies after
+    // the start-up cycle within 0.5 % of the last one's.
+    let after = &energies[1..];
+    let last4 = &after[after.len().saturating_sub(4)..];
     let spread = (last4.iter().cloned().fold(f64::MIN, f64::max)
         - last4.iter().cloned().fold(f64::MAX, f64::min))
         / energies.last().unwrap().abs();
-    let periodic =
-        json["cycles_repeat"].as_bool().unwrap() && (energies.len() < 4 || spread <= 5e-3);
+    // A period-2 flow's spread is its alternation, not scatter.
+    let period_two = json["repeat_period_cycles"].as_u64() == Some(2);
+    let periodic = json["cycles_repeat"].as_bool().unwrap()
+        && (period_two || after.len() < 2 || spread <= 5e-3);
     assert_eq!(json["periodic"].as_bool(), Some(periodic), "{json}");
     let verdicts: Vec<&str> = stdout.lines().filter(|l| l.contains(" cycles (")).collect();
     assert_eq!(verdicts.len(), 1, "one verdict on stdout: {stdout}");

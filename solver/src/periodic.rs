@@ -47,9 +47,10 @@ pub struct PeriodicControls {
     pub relax_turbulence: f64,
     /// Two axial positions (m) whose face planes' static pressure difference each step records.
     pub probe_planes_m: Option<[f64; 2]>,
-    /// The last this many cycles' energies must also lie within `energy_tolerance` of the last
-    /// one's before the loop ends (0: the repeat test alone): the stop is the verdict, so a flow
-    /// still settling from its start runs on rather than ending as "not periodic".
+    /// The last this many cycles' energies (the first, the start-up from rest, never among them:
+    /// [`settled_spread`]) must also lie within `energy_tolerance` of the last one's before a
+    /// flow repeating every cycle ends the loop (0: the repeat test alone): the stop is the
+    /// verdict, so a flow still settling runs on rather than ending as "not periodic".
     pub spread_cycles: usize,
 }
 
@@ -251,12 +252,12 @@ impl SimpleSolver {
                 period_cycles =
                     repeat_period(&signatures, controls.min_cycles, controls.energy_tolerance);
                 let energies: Vec<f64> = signatures.iter().map(|c| c.energy_j).collect();
-                let spread_ok = energy_spread(&energies, controls.spread_cycles)
-                    .is_none_or(|d| d <= controls.energy_tolerance);
-                // Too few cycles for the spread: the loop runs on while it may reach them.
-                let spread_due = signatures.len() < controls.spread_cycles
-                    && controls.spread_cycles <= controls.max_cycles;
-                if period_cycles.is_some() && spread_ok && !spread_due {
+                // A period-2 flow's spread is its alternation: its repeat test compares like
+                // with like already.
+                let spread_ok = period_cycles == Some(2)
+                    || settled_spread(&energies, controls.spread_cycles)
+                        .is_none_or(|d| d <= controls.energy_tolerance);
+                if period_cycles.is_some() && spread_ok {
                     break;
                 }
             }
@@ -385,6 +386,14 @@ impl CycleSignature {
     }
 }
 
+/// The spread of the cycle `energies` of a flow started from rest: [`energy_spread`] over the
+/// last `n` cycles, or as many as ran after the first (at least two), which is never among them:
+/// the start-up from rest is no part of the periodic state whose scatter the spread measures.
+pub fn settled_spread(energies: &[f64], n: usize) -> Option<f64> {
+    let after_start = energies.get(1..)?;
+    energy_spread(after_start, n.min(after_start.len())).filter(|_| after_start.len() >= 2)
+}
+
 /// The spread (largest less smallest) of the last `n` of `energies` relative to the last one;
 /// `None` with fewer than `n` (or `n` = 0).
 pub fn energy_spread(energies: &[f64], n: usize) -> Option<f64> {
@@ -448,6 +457,12 @@ mod tests {
         assert_eq!(energy_spread(&e, 2), Some(0.0));
         assert_eq!(energy_spread(&e, 5), None);
         assert_eq!(energy_spread(&e, 0), None);
+        // The settled spread leaves the start-up out: the last three after it, 0.1 %.
+        assert!((settled_spread(&e, 4).unwrap() - 0.001).abs() < 1e-12);
+        // Scatter after the start-up stays in it.
+        let scatter = [2.0, 1.0, 1.03, 1.0, 1.0];
+        assert!((settled_spread(&scatter, 4).unwrap() - 0.03).abs() < 1e-12);
+        assert_eq!(settled_spread(&[1.0, 1.0], 4), None);
     }
 
     #[test]

@@ -149,7 +149,7 @@ pub fn verdict(s: &OscillationSummary) -> String {
         (true, _, _) => "periodic".to_string(),
         (false, Some(_), Some(d)) => format!(
             "not periodic to {} %: two cycles in a row agreed, but the last {} cycles' energy \
-             spreads over {:.1} %, so c_eq is uncertain by that much",
+             after the start-up spreads over {:.1} %, so c_eq is uncertain by that much",
             100.0 * oscillation::ENERGY_TOLERANCE,
             oscillation::SPREAD_CYCLES,
             100.0 * d
