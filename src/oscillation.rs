@@ -689,7 +689,10 @@ mod tests {
         let last = 1.1 * 1.004;
         let spread = energy_spread(&[0.5, 1.1, 1.0, 1.1, 1.0, last]).unwrap();
         assert!((spread - (last - 1.0) / last).abs() < 1e-15, "{spread}");
-        assert_eq!(energy_spread(&[1.0, 1.1, 1.0]), None);
-        assert_eq!(energy_spread(&[2.0, 2.0, 2.0, 2.0]), Some(0.0));
+        // The start-up cycle is never in it: three cycles give the spread of the last two.
+        let two = energy_spread(&[1.0, 1.1, 1.0]).unwrap();
+        assert!((two - 0.1).abs() < 1e-15, "{two}");
+        assert_eq!(energy_spread(&[0.5, 1.0]), None);
+        assert_eq!(energy_spread(&[9.0, 2.0, 2.0, 2.0]), Some(0.0));
     }
 }
