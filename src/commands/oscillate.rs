@@ -367,12 +367,10 @@ fn kept_point(set: &RunSet, dir: &str, key: &str) -> Option<OscillationSummary> 
         .then(|| std::fs::read_to_string(set.dir().join(&json)).ok())??;
     let point: KeptPoint = serde_json::from_str(&text).ok()?;
     let whole = !point.files_sha256.is_empty()
-        && point.files_sha256.iter().all(|(f, sha)| {
-            let name = format!("{dir}/{f}");
-            previous.contains(&name)
-                && crate::output::run_set::hash_file(&set.dir().join(&name))
-                    .is_ok_and(|(now, _)| now == *sha)
-        });
+        && point
+            .files_sha256
+            .iter()
+            .all(|(f, sha)| set.still_whole(&format!("{dir}/{f}"), sha));
     if !(whole && point.point_sha256 == key) {
         return None;
     }
@@ -611,12 +609,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
         .filter(|&i| summaries[i].is_none())
         .collect();
     if o.existing == Existing::Resume {
-        eprintln!(
-            "resume: {} of {} point(s) kept from the earlier run, {} to solve",
-            grid.len() - todo.len(),
-            grid.len(),
-            todo.len()
-        );
+        RunSet::say_resumed(grid.len() - todo.len(), grid.len());
     }
     // Points run in parallel, each written as it ends, so a killed map keeps what it finished;
     // each linear solve stays on its own thread (as in a sweep).

@@ -652,10 +652,10 @@ fn resumable(set: &RunSet, keys: &[String]) -> Vec<Option<PointFile>> {
             let point: PointFile = serde_json::from_str(&text).ok()?;
             // The files must be the ones written with this summary, byte for byte.
             let whole = point.files_sha256.len() == 3
-                && point.files_sha256.iter().all(|(f, sha)| {
-                    crate::output::run_set::hash_file(&set.dir().join(f))
-                        .is_ok_and(|(now, _)| now == *sha)
-                });
+                && point
+                    .files_sha256
+                    .iter()
+                    .all(|(f, sha)| set.still_whole(f, sha));
             (whole && point.point_sha256 == *key).then_some(point)
         })
         .collect()
@@ -755,12 +755,7 @@ pub fn run(case_path: &Path, out: &Path, options: SweepOptions) -> anyhow::Resul
         }
     }
     if options.existing == Existing::Resume {
-        eprintln!(
-            "resume: {} of {} point(s) kept from the earlier run, {} to solve",
-            keys.len() - todo.len(),
-            keys.len(),
-            todo.len()
-        );
+        RunSet::say_resumed(keys.len() - todo.len(), keys.len());
     }
     let rho = case.fluid.density_kg_m3;
     let result = sweep_points(&case, options.quiet, &todo, &|i, solved| {

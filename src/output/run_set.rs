@@ -336,6 +336,21 @@ impl RunSet {
         &self.previous
     }
 
+    /// True when the earlier run listed file `name` and it still has the SHA-256 `sha` it was
+    /// written with: a file `--resume` may keep.
+    pub fn still_whole(&self, name: &str, sha: &str) -> bool {
+        self.previous.contains(name)
+            && hash_file(&self.dir.join(name)).is_ok_and(|(now, _)| now == sha)
+    }
+
+    /// Says on stderr how many of a study's `total` points `--resume` kept.
+    pub fn say_resumed(kept: usize, total: usize) {
+        eprintln!(
+            "resume: {kept} of {total} point(s) kept from the earlier run, {} to solve",
+            total - kept
+        );
+    }
+
     /// Keeps an earlier run's file `name` as a file of this run (`--resume`), untouched.
     pub fn adopt(&self, name: &str) {
         let path = self.dir.join(name);
