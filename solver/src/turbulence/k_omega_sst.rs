@@ -20,7 +20,7 @@ use super::eddy_viscosity::{wall_slip, EddyViscosity};
 use super::equation::{check_finite, fix_values, solve_bounded, strain, transport};
 use super::k_epsilon::MAX_VISCOSITY_RATIO;
 use super::wall_functions::{WallFunction, WallValues};
-use super::{ModelEntry, TurbulenceInputs, TurbulenceModel};
+use super::{ModelEntry, TurbulenceInputs, TurbulenceModel, TurbulenceState};
 use crate::boundary::BoundarySet;
 use crate::error::SolverError;
 use crate::field::Field;
@@ -108,6 +108,12 @@ const K: usize = 0;
 /// Index of omega among the model's fields.
 const OMEGA: usize = 1;
 
+/// Under-relaxation of `F1` between steady iterations. `F1` reads the cross-diffusion it switches,
+/// and in the tiny-k cells of the seed conical port's exit-cone wall layer the two, taken
+/// explicitly, settle into a period-2 swing of omega by +-17 % that held its residual at 1.6e-6
+/// (`examples/omega_probe.rs`); relaxed by half the swing dies out. The fixed point is unchanged.
+const F1_RELAX: f64 = 0.5;
+
 /// State and workspace of the k-omega SST model on one mesh.
 #[derive(Debug)]
 pub struct KOmegaSst {
@@ -121,6 +127,8 @@ pub struct KOmegaSst {
     pub wall_distance: Vec<f64>,
     /// `F2` per cell from the last update of `mu_t`.
     f2: Vec<f64>,
+    /// `F1` per cell from the last correction (empty before the first).
+    f1: Vec<f64>,
     /// `sqrt(S2)` per cell from the last correction, 1/s.
     strain: Vec<f64>,
 }
@@ -148,6 +156,7 @@ impl KOmegaSst {
             wall_distance: mesh.nearest_face_distance(&base.wall_faces()),
             base,
             f2: vec![0.0; n],
+            f1: Vec::new(),
             strain: vec![0.0; n],
         }
     }
@@ -266,6 +275,12 @@ impl TurbulenceModel for KOmegaSst {
 
     /// Eddy viscosity on every face, Pa s: interpolated inside; on boundary faces that of the
     /// boundary values of k and omega with the owner cell's limiter; `mu_w - mu` on walls.
+    fn restore(&mut self, state: &TurbulenceState) {
+        self.base.restore(state);
+        // F1 is relaxed towards the restored state's own from the next correction on.
+        self.f1.clear();
+    }
+
     fn face_mu_t(&self, mesh: &FvMesh, fluid: &Fluid) -> Vec<f64> {
         let c = &self.constants;
         let rho = fluid.density_kg_m3;
@@ -354,7 +369,14 @@ impl TurbulenceModel for KOmegaSst {
                 2.0 * c.alpha_omega[1] * dot / self.base.fields[OMEGA].internal[i]
             })
             .collect();
-        let f1 = self.f1(nu, &cd);
+        let mut f1 = self.f1(nu, &cd);
+        // A time step takes F1 as it is: its outer iterations follow the flow, not a fixed point.
+        if time.is_none() && self.f1.len() == n {
+            for (new, old) in f1.iter_mut().zip(&self.f1) {
+                *new = old + F1_RELAX * (*new - old);
+            }
+        }
+        self.f1.clone_from(&f1);
         self.f2 = self.f2(nu);
         let mu_t_face = self.face_mu_t(mesh, fluid);
         let f1_face: Vec<f64> = mesh
