@@ -26,6 +26,7 @@ pub mod cases;
 pub mod commands;
 pub mod dimensions;
 pub mod estimate;
+pub mod executor;
 pub mod frf_case;
 pub mod loss_budget;
 pub mod oscillation;

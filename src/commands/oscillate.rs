@@ -3,6 +3,7 @@
 //! frequencies and amplitudes, in parallel.
 
 use crate::case::{Case, CaseError};
+use crate::executor::costliest_first;
 use crate::oscillation::{self, Oscillated, Oscillation, OscillationSummary};
 use crate::output::plots::{self, Series};
 use crate::output::run_set::{Existing, RunSet};
@@ -523,7 +524,6 @@ velocity_amplitude_m_s,c_eq_n_s_m,quasi_steady_c_eq_n_s_m,c_eq_ratio_to_quasi_st
 bore_equivalent_length_m,force_higher_harmonics_share,cycles,cycles_repeat";
 
 fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
-    use rayon::prelude::*;
     let start = std::time::Instant::now();
     let amplitudes: Vec<f64> = if o.amplitudes_m.is_empty() {
         MAP_KC
@@ -614,9 +614,11 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
     // Points run in parallel, each written as it ends, so a killed map keeps what it finished;
     // each linear solve stays on its own thread (as in a sweep).
     solver::linear::use_single_thread();
-    let solved: Vec<(usize, OscillationSummary)> = todo
-        .par_iter()
-        .map(|&i| {
+    // The fastest drives first: their meshes are the finest (y+ at the velocity amplitude).
+    let solved: Vec<(usize, OscillationSummary)> = costliest_first(
+        &todo,
+        |&i| speeds[i],
+        |&i| {
             let g = &grid[i];
             let r = oscillation::oscillate(case, g, table.as_ref(), |_| {})?;
             if !o.quiet {
@@ -631,8 +633,10 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
             let dir = o.out.join(map_point_dir(g));
             write_point(&dir, case, &r, table.as_ref(), false, Some(&keys[i]))?;
             Ok((i, r.summary))
-        })
-        .collect::<anyhow::Result<_>>()?;
+        },
+    )
+    .into_iter()
+    .collect::<anyhow::Result<_>>()?;
     for (i, s) in solved {
         summaries[i] = Some(s);
     }

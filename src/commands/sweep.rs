@@ -6,13 +6,13 @@
 use crate::case::{Case, CaseError};
 use crate::commands::solve::{read_case_text, yplus_advice};
 use crate::commands::verify;
+use crate::executor::costliest_first;
 use crate::output::plots::{line_plot, loglog_plot, Series};
 use crate::output::run_set::{Existing, RunSet};
 use crate::output::{table, vtu, write_fields, write_json};
 use crate::pipeline::{self, Solved, Summary};
 use anyhow::Context;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
 use solver::SolverError;
 use std::path::Path;
 
@@ -120,40 +120,46 @@ pub fn sweep_points(
         solved
     };
     // Each chain runs on one worker, every point after the first started from the one before.
-    let mut results: Vec<(usize, anyhow::Result<Summary>)> = runs
-        .par_iter()
-        .flat_map_iter(|chain| {
-            let mut previous: Option<Solved> = None;
-            chain
-                .iter()
-                .filter_map(|&i| {
-                    let v = all[i];
-                    let solved = solve_point(v, previous.as_ref());
-                    let k = indices.iter().position(|&j| j == i);
-                    let summary = match (solved, k) {
-                        (Ok(s), None) => {
-                            previous = Some(s);
-                            return None;
-                        }
-                        (Err(_), None) => return None,
-                        (Ok(s), Some(_)) => {
-                            let written = on_point(i, &s).map_err(|e| e.context(PointNotWritten));
-                            let summary = s.summary.clone();
-                            previous = Some(s);
-                            written.map(|_| summary)
-                        }
-                        (Err(e), Some(_)) => Err(e),
-                    };
-                    k.map(|k| {
-                        (
-                            k,
-                            summary.with_context(|| format!("sweep point v = {v} m/s")),
-                        )
-                    })
+    // The longest chains first, and among single points the fastest (the finest y+ mesh).
+    let v_max = all
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let cost =
+        |chain: &Vec<usize>| -> f64 { chain.iter().map(|&i| 1.0 + all[i].abs() / v_max).sum() };
+    let chained = costliest_first(&runs, cost, |chain| {
+        let mut previous: Option<Solved> = None;
+        chain
+            .iter()
+            .filter_map(|&i| {
+                let v = all[i];
+                let solved = solve_point(v, previous.as_ref());
+                let k = indices.iter().position(|&j| j == i);
+                let summary = match (solved, k) {
+                    (Ok(s), None) => {
+                        previous = Some(s);
+                        return None;
+                    }
+                    (Err(_), None) => return None,
+                    (Ok(s), Some(_)) => {
+                        let written = on_point(i, &s).map_err(|e| e.context(PointNotWritten));
+                        let summary = s.summary.clone();
+                        previous = Some(s);
+                        written.map(|_| summary)
+                    }
+                    (Err(e), Some(_)) => Err(e),
+                };
+                k.map(|k| {
+                    (
+                        k,
+                        summary.with_context(|| format!("sweep point v = {v} m/s")),
+                    )
                 })
-                .collect::<Vec<_>>()
-        })
-        .collect();
+            })
+            .collect::<Vec<_>>()
+    });
+    let mut results: Vec<(usize, anyhow::Result<Summary>)> =
+        chained.into_iter().flatten().collect();
     results.sort_by_key(|r| r.0);
     let results: Vec<anyhow::Result<Summary>> = results.into_iter().map(|r| r.1).collect();
     overall.finish();
@@ -556,13 +562,13 @@ pub fn verify_points(
         .filter(|&i| points[i].converged)
         .flat_map(|i| [(i, 0), (i, 1), (i, 2)])
         .collect();
-    let solved: Vec<anyhow::Result<Summary>> = jobs
-        .par_iter()
-        .map(|&(i, level)| {
-            let v = points[i].velocity_m_s;
-            verify::solve_all(std::slice::from_ref(&family[level]), v).map(|mut s| s.remove(0))
-        })
-        .collect();
+    // The finest meshes (the family's last) of the fastest points first.
+    let cost =
+        |&(i, level): &(usize, usize)| points[i].velocity_m_s.abs() * ratio.powi(2 * level as i32);
+    let solved: Vec<anyhow::Result<Summary>> = costliest_first(&jobs, cost, |&(i, level)| {
+        let v = points[i].velocity_m_s;
+        verify::solve_all(std::slice::from_ref(&family[level]), v).map(|mut s| s.remove(0))
+    });
     let mut meshes: Vec<[Option<Summary>; 3]> = vec![[None, None, None]; points.len()];
     for (&(i, level), r) in jobs.iter().zip(solved) {
         match r {

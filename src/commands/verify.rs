@@ -10,11 +10,11 @@
 //! counts.
 
 use crate::case::{Case, CaseError};
+use crate::executor::costliest_first;
 use crate::output;
 use crate::output::run_set::{Existing, RunSet};
 use crate::pipeline::{self, Summary};
 use anyhow::Context;
-use rayon::prelude::*;
 use serde::Serialize;
 use solver::monitor::Convergence;
 use solver::verification::{self, refinement_ratio_2d, Verification};
@@ -146,14 +146,15 @@ pub fn mesh_family(case: &Case, ratio: f64) -> Result<[Case; 3], CaseError> {
 
 /// Solves `cases` at `v` in parallel; every one must give an answer.
 pub fn solve_all(cases: &[Case], v: f64) -> anyhow::Result<Vec<Summary>> {
-    let solved: Vec<Summary> = cases
-        .par_iter()
-        .map(|c| {
-            pipeline::solve(c, v, |_| {})
-                .map(|s| s.summary)
-                .with_context(|| format!("verify: mesh.radial_cells = {}", c.mesh.radial_cells))
-        })
-        .collect::<anyhow::Result<_>>()?;
+    // The finest mesh first: it takes about as long as the coarser ones together.
+    let cost = |c: &Case| c.mesh.radial_cells as f64;
+    let solved: Vec<Summary> = costliest_first(cases, cost, |c| {
+        pipeline::solve(c, v, |_| {})
+            .map(|s| s.summary)
+            .with_context(|| format!("verify: mesh.radial_cells = {}", c.mesh.radial_cells))
+    })
+    .into_iter()
+    .collect::<anyhow::Result<_>>()?;
     if let Some(s) = solved.iter().find(|s| !s.converged) {
         return Err(solver::SolverError::NotConverged {
             iterations: s.iterations,
