@@ -74,10 +74,25 @@ pub const STEPS_PER_CYCLE: usize = 128;
 /// 1e-5 (the iteration error stays below the time error of [`STEPS_PER_CYCLE`]).
 pub const OUTER_TOLERANCE: f64 = 1e-3;
 
-/// Outer iterations a step may take at most. SST steps of the seed ports at KC 20 reach it with
-/// residuals up to 0.25; with 60, c_eq moved by 0.02 % (sudden) and 0.10 % (conical), L_eq by
-/// 0.04 % (10 Hz; `CORRECTORS=60 examples/oscillate_study.rs`, docs/oscillation.md).
+/// Outer iterations a laminar step may take at most. On the seed port at 20 Hz and KC 1 the
+/// steps take 15.7 on average; capped at 5, c_eq moves by -1.2 % (docs/oscillation.md).
 pub const OUTER_CORRECTORS: usize = 20;
+
+/// Outer iterations a RANS step takes at most. RANS steps never reach [`OUTER_TOLERANCE`] (the
+/// seed sudden port with SST: residuals up to 0.08 after 20), so the cap is what every step
+/// costs. Against 20, c_eq moves at 40 Hz, KC 5 by +1.38 % with 6, +0.70 % with 8 and +0.39 %
+/// with 10, and at 10 Hz, KC 20 by +0.24 % (6) and +0.08 % (10); L_eq by at most 0.1 %
+/// (`CORRECTORS=N examples/oscillate_study.rs`, docs/oscillation.md).
+pub const RANS_OUTER_CORRECTORS: usize = 10;
+
+/// The corrector cap of `case`'s flow model.
+pub fn outer_correctors(case: &Case) -> usize {
+    if case.flow.model.turbulence().is_some() {
+        RANS_OUTER_CORRECTORS
+    } else {
+        OUTER_CORRECTORS
+    }
+}
 
 /// Cycles over which `cycle_energy_spread` is taken: two pairs of an alternating sequence.
 pub const SPREAD_CYCLES: usize = 4;

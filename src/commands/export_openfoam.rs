@@ -45,7 +45,7 @@ pub fn run(
                 phases: 0,
                 probe_planes_m: None,
                 outer_tolerance: oscillation::OUTER_TOLERANCE,
-                outer_correctors: oscillation::OUTER_CORRECTORS,
+                outer_correctors: oscillation::outer_correctors(&case),
             };
             oscillation::check(&case, &o)?;
             let w = 2.0 * PI * o.frequency_hz;

@@ -125,7 +125,7 @@ pub fn run(case_path: &Path, o: &Options) -> anyhow::Result<()> {
         phases: oscillation::PHASES,
         probe_planes_m: None,
         outer_tolerance: oscillation::OUTER_TOLERANCE,
-        outer_correctors: oscillation::OUTER_CORRECTORS,
+        outer_correctors: oscillation::outer_correctors(&case),
     };
     oscillation::check(&case, &drive)?;
     let (set, o) = open_set(&text, &case, o)?;
@@ -205,13 +205,18 @@ fn warn(case: &Case, s: &OscillationSummary) {
     if s.max_step_residual > oscillation::OUTER_TOLERANCE {
         eprintln!(
             "note: {} at {} Hz, {} m: steps of the last cycle reached the {}-corrector limit with residuals up to {:.2e} \
-             (tolerance {}); on the seed port three times the correctors moved c_eq by 0.02 %",
+             (tolerance {}); {}",
             case.name,
             s.frequency_hz,
             s.amplitude_m,
-            oscillation::OUTER_CORRECTORS,
+            oscillation::outer_correctors(case),
             s.max_step_residual,
-            oscillation::OUTER_TOLERANCE
+            oscillation::OUTER_TOLERANCE,
+            if case.flow.model.turbulence().is_some() {
+                "RANS steps always do: on the seed sudden port with SST at 40 Hz, KC 5, 20 correctors instead of 10 moved c_eq by 0.39 %"
+            } else {
+                "on the seed port, laminar at 20 Hz, 5 correctors instead of 20 moved c_eq by 1.2 %"
+            }
         );
     }
     // A third of the Stokes layer: the first cell centre then lies at a sixth of it.
@@ -579,7 +584,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                 phases: 0,
                 probe_planes_m: None,
                 outer_tolerance: oscillation::OUTER_TOLERANCE,
-                outer_correctors: oscillation::OUTER_CORRECTORS,
+                outer_correctors: oscillation::outer_correctors(&case),
             })
         })
         .collect();
