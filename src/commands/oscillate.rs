@@ -584,7 +584,7 @@ fn map(case: &Case, case_text: &str, o: &Options) -> anyhow::Result<()> {
                 phases: 0,
                 probe_planes_m: None,
                 outer_tolerance: oscillation::OUTER_TOLERANCE,
-                outer_correctors: oscillation::outer_correctors(&case),
+                outer_correctors: oscillation::outer_correctors(case),
             })
         })
         .collect();
